@@ -1,0 +1,43 @@
+"""Euler angles as BVH means them, through scipy's Rotation (one convention, declared once).
+
+A BVH joint with channels ``Zrotation Xrotation Yrotation`` has the local rotation
+R = Rz(a) · Rx(b) · Ry(c): intrinsic rotations in channel order, which is scipy's upper-case
+sequence ``"ZXY"``. Quaternions, where used, are scipy's scalar-last (x, y, z, w).
+"""
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+EULER_ORDERS = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")
+
+
+def _by_order(orders: Sequence[str]) -> dict[str, np.ndarray]:
+    groups: dict[str, list[int]] = {}
+    for j, order in enumerate(orders):
+        groups.setdefault(order, []).append(j)
+    return {order: np.asarray(idx) for order, idx in groups.items()}
+
+
+def euler_to_matrix(euler_deg: np.ndarray, orders: Sequence[str]) -> np.ndarray:
+    """(..., J, 3) degrees, one intrinsic order per joint -> (..., J, 3, 3) rotation matrices."""
+    euler_deg = np.asarray(euler_deg, dtype=np.float64)
+    out = np.empty(euler_deg.shape[:-1] + (3, 3))
+    for order, idx in _by_order(orders).items():
+        angles = euler_deg[..., idx, :]
+        mats = Rotation.from_euler(order, angles.reshape(-1, 3), degrees=True).as_matrix()
+        out[..., idx, :, :] = mats.reshape(angles.shape[:-1] + (3, 3))
+    return out
+
+
+def matrix_to_euler(matrices: np.ndarray, orders: Sequence[str]) -> np.ndarray:
+    """(..., J, 3, 3) rotation matrices -> (..., J, 3) degrees in each joint's intrinsic order."""
+    matrices = np.asarray(matrices, dtype=np.float64)
+    out = np.empty(matrices.shape[:-2] + (3,))
+    for order, idx in _by_order(orders).items():
+        mats = matrices[..., idx, :, :]
+        angles = Rotation.from_matrix(mats.reshape(-1, 3, 3)).as_euler(order, degrees=True)
+        out[..., idx, :] = angles.reshape(mats.shape[:-2] + (3,))
+    return out

@@ -1,0 +1,27 @@
+"""Shared fixtures: the real data in ../shared/data (the suite fails loudly without it)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
+
+
+def _data_dir() -> Path:
+    if not (DATA / "README.md").is_file():
+        raise RuntimeError(f"the shared data folder is missing: expected it at {DATA}")
+    return DATA
+
+
+@pytest.fixture(scope="session")
+def data_dir() -> Path:
+    """../shared/data, or a loud failure."""
+    return _data_dir()
+
+
+def all_bvh_files() -> list[Path]:
+    files = sorted(_data_dir().rglob("*.bvh"))
+    if len(files) < 60:
+        raise RuntimeError(f"expected the 68 BVH files of {DATA}, found {len(files)}")
+    return files
