@@ -9,6 +9,10 @@ from .kinematics import forward_kinematics
 from .rotations import euler_to_matrix
 from .skeleton import Skeleton
 
+# Frames per block when chaining transforms: bounds the (block, J, 3, 3) temporaries to a few
+# megabytes (they stay in cache) instead of several times the motion's own size.
+FK_BLOCK_FRAMES = 4096
+
 
 @dataclass(eq=False)
 class Motion:
@@ -39,13 +43,29 @@ class Motion:
         """(F, J, 3, 3) local rotation matrices."""
         return euler_to_matrix(self.euler, self.rotation_orders)
 
+    def _global_blocks(self):
+        """(start, stop, positions, rotations) of `forward_kinematics` over blocks of frames."""
+        orders, parents = self.rotation_orders, self.skeleton.parents
+        for start in range(0, self.num_frames, FK_BLOCK_FRAMES):
+            stop = min(start + FK_BLOCK_FRAMES, self.num_frames)
+            local = euler_to_matrix(self.euler[start:stop], orders)
+            yield start, stop, *forward_kinematics(local, self.translations[start:stop], parents)
+
     def global_transforms(self) -> tuple[np.ndarray, np.ndarray]:
         """World positions (F, J, 3) and rotations (F, J, 3, 3) of every joint."""
-        return forward_kinematics(self.local_rotations(), self.translations, self.skeleton.parents)
+        positions = np.empty(self.translations.shape)
+        rotations = np.empty(self.translations.shape + (3,))
+        for start, stop, block_positions, block_rotations in self._global_blocks():
+            positions[start:stop] = block_positions
+            rotations[start:stop] = block_rotations
+        return positions, rotations
 
     def global_positions(self) -> np.ndarray:
-        """(F, J, 3) float64 world joint positions, file units and axes."""
-        return self.global_transforms()[0]
+        """(F, J, 3) float64 world joint positions, file units and axes (no (F, J, 3, 3) array is held)."""
+        positions = np.empty(self.translations.shape)
+        for start, stop, block_positions, _ in self._global_blocks():
+            positions[start:stop] = block_positions
+        return positions
 
     def end_site_positions(self) -> np.ndarray:
         """(F, E, 3) world positions of the End Sites."""
