@@ -2,13 +2,15 @@
 
 Position channels on a joint *replace* that component of its OFFSET (as Blender and bvhio read
 them). The MOTION block is parsed by one vectorised numpy call streaming from the file; only when
-that call fails does a line-by-line scan run, to name the line and what was wrong with it.
+that call fails does a line-by-line scan run, to name the line and what was wrong with it. Numbers
+use the syntax np.loadtxt reads (decimal, optional exponent), and must be finite.
 """
 from __future__ import annotations
 
 import io
 import math
 import os
+import re
 import warnings
 from pathlib import Path
 
@@ -18,6 +20,9 @@ from .motion import Motion
 from .skeleton import POSITION_CHANNELS, ROTATION_CHANNELS, Skeleton
 
 KNOWN_CHANNELS = POSITION_CHANNELS + ROTATION_CHANNELS
+_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?", re.ASCII)
+_COUNT = re.compile(r"\d+", re.ASCII)
+_LINE_BREAK = re.compile(rb"\r\n|\r|\n")
 
 
 class BVHError(ValueError):
@@ -31,6 +36,27 @@ class BVHError(ValueError):
 
 class BVHWarning(UserWarning):
     """A problem in a BVH file that did not stop reading it."""
+
+
+def _finite(text: str, what: str) -> float:
+    """`text` as a finite float; ValueError saying what was expected otherwise."""
+    if not _NUMBER.fullmatch(text) and text.lstrip("+-").lower() not in ("nan", "inf", "infinity"):
+        raise ValueError(f"expected {what}, found {text!r}")
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError(f"expected {what}, found {text!r}, which is not finite")
+    return value
+
+
+def _not_utf8(path) -> BVHError:
+    """The error for a file that does not decode: the line of its first bad byte."""
+    data = Path(path).read_bytes()
+    try:
+        data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = len(_LINE_BREAK.findall(data, 0, exc.start)) + 1
+        return BVHError(path, line, f"not UTF-8 text (byte {data[exc.start]:#04x})")
+    return BVHError(path, None, "not UTF-8 text")
 
 
 class _Header:
@@ -55,15 +81,15 @@ class _Header:
     def error(self, message: str) -> BVHError:
         return BVHError(self.path, self.token_line or self.line_no or None, message)
 
+    def _end_of_file(self, expected: str) -> BVHError:
+        if self.line_no == 0:
+            return BVHError(self.path, None, "the file is empty")
+        return BVHError(self.path, self.line_no, f"unexpected end of file, expected {expected}")
+
     def next(self, expected: str) -> str:
         if not self._fill():
-            raise BVHError(self.path, self.line_no, f"unexpected end of file, expected {expected}")
+            raise self._end_of_file(expected)
         return self.tokens.pop(0)
-
-    def peek(self, expected: str) -> str:
-        if not self._fill():
-            raise BVHError(self.path, self.line_no, f"unexpected end of file, expected {expected}")
-        return self.tokens[0]
 
     def keyword(self, word: str) -> None:
         token = self.next(repr(word))
@@ -73,12 +99,15 @@ class _Header:
     def number(self, what: str) -> float:
         token = self.next(what)
         try:
-            value = float(token)
-        except ValueError:
-            raise self.error(f"expected {what}, found {token!r}") from None
-        if not math.isfinite(value):
-            raise self.error(f"expected a finite {what}, found {token!r}")
-        return value
+            return _finite(token, what)
+        except ValueError as exc:
+            raise self.error(str(exc)) from None
+
+    def count(self, what: str) -> int:
+        token = self.next(what)
+        if not _COUNT.fullmatch(token):
+            raise self.error(f"expected {what} (a whole number), found {token!r}")
+        return int(token)
 
     def offset(self) -> list[float]:
         self.keyword("OFFSET")
@@ -89,27 +118,22 @@ class _Header:
         return rest
 
 
-def _read_hierarchy(header: _Header):
-    names: list[str] = []
-    parents: list[int] = []
-    offsets: list[list[float]] = []
-    channels: list[tuple[str, ...]] = []
-    end_sites: list[int] = []
-    end_offsets: list[list[float]] = []
-
+def _read_hierarchy(header: _Header) -> Skeleton:
+    names, parents, offsets, channels, end_sites, end_offsets = [], [], [], [], [], []
     header.keyword("HIERARCHY")
-    stack: list[int] = []
+    stack: list[int] = []  # the open joints, innermost last
     while True:
-        token = header.next("ROOT, JOINT, End Site or '}'")
+        expected = "JOINT, End Site or '}'" if stack else ("MOTION" if names else "ROOT")
+        token = header.next(expected)
         if token in ("ROOT", "JOINT"):
             if (token == "ROOT") != (not stack):
                 raise header.error("ROOT only at top level, JOINT only inside a joint")
             name_tokens = header.rest_of_line()
-            if not name_tokens or name_tokens == ["{"]:
-                raise header.error(f"expected a joint name after {token}")
-            if name_tokens[-1] == "{":
+            if name_tokens[-1:] == ["{"]:
                 name_tokens.pop()
                 header.tokens = ["{"]
+            if not name_tokens:
+                raise header.error(f"expected a joint name after {token}")
             name = " ".join(name_tokens)
             if name in names:
                 raise header.error(f"duplicate joint name {name!r}")
@@ -118,22 +142,22 @@ def _read_hierarchy(header: _Header):
             names.append(name)
             offsets.append(header.offset())
             header.keyword("CHANNELS")
-            count = header.number("a channel count")
-            if count != int(count) or not 0 <= count <= 6:
-                raise header.error(f"expected a channel count from 0 to 6, found {count:g}")
-            joint_channels = tuple(header.next("a channel name") for _ in range(int(count)))
+            count = header.count("a channel count")
+            joint_channels = tuple(header.rest_of_line())
+            if count > 6:
+                raise header.error(f"expected at most 6 channels per joint, found {count}")
+            if len(joint_channels) != count:
+                raise header.error(f"CHANNELS declares {count} channels but lists {len(joint_channels)}")
             for ch in joint_channels:
                 if ch not in KNOWN_CHANNELS:
                     raise header.error(
                         f"unknown channel {ch!r}, expected one of {', '.join(KNOWN_CHANNELS)}"
                     )
-            if len(set(joint_channels)) != len(joint_channels):
+            if len(set(joint_channels)) != count:
                 raise header.error(f"repeated channel in {' '.join(joint_channels)}")
             channels.append(joint_channels)
             stack.append(len(names) - 1)
-        elif token == "End":
-            if not stack:
-                raise header.error("End Site outside a joint")
+        elif token == "End" and stack:
             header.keyword("Site")
             header.keyword("{")
             end_sites.append(stack[-1])
@@ -143,13 +167,12 @@ def _read_hierarchy(header: _Header):
             if not stack:
                 raise header.error("unmatched '}'")
             stack.pop()
-        elif token == "MOTION" and not stack:
+        elif token == "MOTION" and names:
+            if stack:
+                raise header.error(f"missing '}}' to close joint {names[stack[-1]]!r} before MOTION")
             break
         else:
-            expected = "JOINT, End Site or '}'" if stack else "ROOT or MOTION"
             raise header.error(f"expected {expected}, found {token!r}")
-    if not names:
-        raise header.error("no ROOT joint before MOTION")
     return Skeleton(
         names=names,
         parents=np.asarray(parents, dtype=int),
@@ -160,47 +183,48 @@ def _read_hierarchy(header: _Header):
     )
 
 
+def _label(header: _Header, word: str) -> None:
+    """`word:`, also written with a space before the colon."""
+    token = header.next(f"'{word}:'")
+    if token == word:
+        header.keyword(":")
+    elif token != f"{word}:":
+        raise header.error(f"expected '{word}:', found {token!r}")
+
+
 def _read_motion_header(header: _Header) -> tuple[int, float]:
-    token = header.next("'Frames:'")
-    if token == "Frames":
-        header.keyword(":")
-    elif token != "Frames:":
-        raise header.error(f"expected 'Frames:', found {token!r}")
-    frames = header.number("a frame count")
-    if frames != int(frames) or frames < 0:
-        raise header.error(f"expected a whole, non-negative frame count, found {frames:g}")
+    _label(header, "Frames")
+    frames = header.count("a frame count")
     header.keyword("Frame")
-    token = header.next("'Time:'")
-    if token == "Time":
-        header.keyword(":")
-    elif token != "Time:":
-        raise header.error(f"expected 'Time:', found {token!r}")
+    _label(header, "Time")
     frame_time = header.number("a frame time")
     if frame_time <= 0:
         raise header.error(f"expected a positive frame time, found {frame_time:g}")
     if header.tokens:
         raise header.error(f"unexpected {header.tokens[0]!r} after the frame time")
-    return int(frames), frame_time
+    return frames, frame_time
+
+
+def _data_lines(path, first_line: int):
+    """(line number, line) of each non-blank line from `first_line` on (error paths only)."""
+    with open(path, encoding="utf-8-sig", newline=None) as f:
+        for line_no, line in enumerate(f, start=1):
+            if line_no >= first_line and not line.isspace():
+                yield line_no, line
 
 
 def _diagnose_rows(path, first_line: int, num_channels: int) -> BVHError:
     """Scan the MOTION rows line by line to say which one is bad (only after a failed parse)."""
-    with open(path, encoding="utf-8", errors="replace", newline=None) as f:
-        for _ in range(first_line - 1):
-            f.readline()
-        for line_no, line in enumerate(f, start=first_line):
-            values = line.split()
-            if not values:
-                continue
-            if len(values) != num_channels:
-                return BVHError(path, line_no, f"expected {num_channels} values, found {len(values)}")
-            for column, text in enumerate(values, start=1):
-                try:
-                    value = float(text)
-                except ValueError:
-                    return BVHError(path, line_no, f"value {column}: expected a number, found {text!r}")
-                if not math.isfinite(value):
-                    return BVHError(path, line_no, f"value {column}: expected a finite number, found {text!r}")
+    for line_no, line in _data_lines(path, first_line):
+        values = line.split()
+        if len(values) != num_channels:
+            cut = "" if line.endswith("\n") else "; the file ends inside this row"
+            return BVHError(path, line_no, f"expected {num_channels} values, found {len(values)}{cut}")
+        for column, text in enumerate(values, start=1):
+            try:
+                _finite(text, "a number")
+            except ValueError as exc:
+                return BVHError(path, line_no, f"value {column}: {exc}")
     return BVHError(path, None, "the MOTION block could not be read")
 
 
@@ -209,7 +233,9 @@ def _read_rows(path, stream, first_line: int, num_channels: int) -> np.ndarray:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)  # numpy: "input contained no data"
             rows = np.loadtxt(stream, dtype=np.float64, comments=None, ndmin=2)
-    except (ValueError, UnicodeDecodeError):
+    except UnicodeDecodeError:
+        raise
+    except ValueError:
         raise _diagnose_rows(path, first_line, num_channels) from None
     if rows.size == 0:
         return np.zeros((0, num_channels))
@@ -218,73 +244,78 @@ def _read_rows(path, stream, first_line: int, num_channels: int) -> np.ndarray:
     return rows
 
 
+def _ends_with_line_break(path) -> bool:
+    with open(path, "rb") as f:
+        f.seek(-1, os.SEEK_END)
+        return f.read(1) in (b"\n", b"\r")
+
+
 def load(path: str | os.PathLike) -> Motion:
     """Read a BVH file into a `Motion`; raises `BVHError` for any file it cannot read."""
     path = Path(path)
     try:
-        stream = open(path, encoding="utf-8", newline=None)
-    except OSError as exc:
-        raise BVHError(path, None, f"cannot open: {exc.strerror or exc}") from None
+        stream = open(path, encoding="utf-8-sig", newline=None)
+    except (OSError, ValueError) as exc:
+        raise BVHError(path, None, f"cannot open: {getattr(exc, 'strerror', None) or exc}") from None
     with stream:
         header = _Header(path, stream)
         try:
             skeleton = _read_hierarchy(header)
             declared, frame_time = _read_motion_header(header)
+            first_line = header.line_no + 1
+            rows = _read_rows(path, stream, first_line, skeleton.num_channels)
         except UnicodeDecodeError:
-            raise BVHError(path, header.line_no + 1, "not UTF-8 text") from None
-        rows = _read_rows(path, stream, header.line_no + 1, skeleton.num_channels)
+            raise _not_utf8(path) from None
 
     found = rows.shape[0]
-    motion_warnings = []
     if found < declared:
+        last_line = max((n for n, _ in _data_lines(path, first_line)), default=first_line - 1)
         raise BVHError(
-            path, header.line_no + found + 1,
-            f"truncated: the header declares {declared} frames, only {found} rows are present",
+            path, last_line + 1,
+            f"truncated: the header declares {declared} frames but the file ends after {found} rows",
         )
+    problems = []
     if found > declared:
-        motion_warnings.append(
-            f"the header declares {declared} frames but {found} rows are present; all rows were read"
-        )
-        warnings.warn(f"{path}: {motion_warnings[-1]}", BVHWarning, stacklevel=2)
+        problems.append(f"the header declares {declared} frames but {found} rows are present; all rows were read")
+    if found and not _ends_with_line_break(path):
+        problems.append("the last row has no line break: the file may be cut short")
+    for problem in problems:
+        warnings.warn(f"{path}: {problem}", BVHWarning, stacklevel=2)
     translations, euler = _split_channels(skeleton, rows)
-    return Motion(skeleton, translations, euler, frame_time, motion_warnings)
+    return Motion(skeleton, translations, euler, frame_time, problems)
 
 
-def _channel_columns(skeleton: Skeleton):
-    """Per joint: (column, axis) of each position channel and of each rotation channel."""
+def _channel_index(skeleton: Skeleton) -> tuple[list[int], list[int], list[int], list[int]]:
+    """Row columns of the position and of the rotation channels, and where each goes in a
+    frame's flattened (J*3) translations / euler angles: (pos_cols, pos_at, rot_cols, rot_at)."""
+    pos_cols, pos_at, rot_cols, rot_at = [], [], [], []
     column = 0
-    for j in range(skeleton.num_joints):
+    for j, joint_channels in enumerate(skeleton.channels):
         order = skeleton.rotation_order(j)
-        positions, rotations = [], []
-        for ch in skeleton.channels[j]:
+        for ch in joint_channels:
             if ch in POSITION_CHANNELS:
-                positions.append((column, "XYZ".index(ch[0])))
+                pos_cols.append(column), pos_at.append(3 * j + "XYZ".index(ch[0]))
             else:
-                rotations.append((column, order.index(ch[0])))
+                rot_cols.append(column), rot_at.append(3 * j + order.index(ch[0]))
             column += 1
-        yield j, positions, rotations
+    return pos_cols, pos_at, rot_cols, rot_at
 
 
 def _split_channels(skeleton: Skeleton, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    frames = rows.shape[0]
-    translations = np.broadcast_to(skeleton.offsets, (frames,) + skeleton.offsets.shape).copy()
-    euler = np.zeros((frames, skeleton.num_joints, 3))
-    for j, positions, rotations in _channel_columns(skeleton):
-        for column, axis in positions:
-            translations[:, j, axis] = rows[:, column]
-        for column, axis in rotations:
-            euler[:, j, axis] = rows[:, column]
-    return translations, euler
+    pos_cols, pos_at, rot_cols, rot_at = _channel_index(skeleton)
+    frames, joints = rows.shape[0], skeleton.num_joints
+    translations = np.tile(skeleton.offsets.reshape(1, -1), (frames, 1))
+    translations[:, pos_at] = rows[:, pos_cols]
+    euler = np.zeros((frames, 3 * joints))
+    euler[:, rot_at] = rows[:, rot_cols]
+    return translations.reshape(frames, joints, 3), euler.reshape(frames, joints, 3)
 
 
 def _join_channels(motion: Motion) -> np.ndarray:
-    skeleton = motion.skeleton
-    rows = np.empty((motion.num_frames, skeleton.num_channels))
-    for j, positions, rotations in _channel_columns(skeleton):
-        for column, axis in positions:
-            rows[:, column] = motion.translations[:, j, axis]
-        for column, axis in rotations:
-            rows[:, column] = motion.euler[:, j, axis]
+    pos_cols, pos_at, rot_cols, rot_at = _channel_index(motion.skeleton)
+    rows = np.empty((motion.num_frames, motion.skeleton.num_channels))
+    rows[:, pos_cols] = motion.translations.reshape(motion.num_frames, -1)[:, pos_at]
+    rows[:, rot_cols] = motion.euler.reshape(motion.num_frames, -1)[:, rot_at]
     return rows
 
 
@@ -316,7 +347,7 @@ def dumps(motion: Motion) -> str:
 
     for root in np.flatnonzero(skeleton.parents < 0):
         write_joint(int(root), 0)
-    out.write(f"MOTION\nFrames: {motion.num_frames}\nFrame Time: {motion.frame_time!r}\n")
+    out.write(f"MOTION\nFrames: {motion.num_frames}\nFrame Time: {float(motion.frame_time)!r}\n")
     rows = _join_channels(motion)
     if rows.size:
         np.savetxt(out, rows, fmt="%.9g", delimiter=" ")
