@@ -1,0 +1,90 @@
+"""Device-independent hand samples: what every hand device adapter produces.
+
+Positions use the Leap/Ultraleap device axes, whatever the device: +x to the user's right, +y up,
++z toward the user, in device units (millimetres for Leap). An adapter for another device
+converts into these axes; the calibration then maps device units to [-1, 1].
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+FINGERS = ("thumb", "index", "middle", "ring", "pinky")
+JOINTS = ("mcp", "pip", "dip", "tip")
+SIDES = ("left", "right")
+
+
+@dataclass(frozen=True, eq=False)
+class HandState:
+    """One hand in one device sample.
+
+    palm_position (3,): device units, device axes (see the module docstring).
+    confidence: the device's tracking confidence in [0, 1] (1 where the device has none).
+    finger_joints (5, 4, 3): per finger (FINGERS order) the mcp, pip, dip, tip positions, or
+    finger_bends (5,): bends already in [-1, 1] for devices that measure them directly.
+    Exactly one of the two is given.
+    """
+
+    palm_position: np.ndarray
+    confidence: float = 1.0
+    finger_joints: np.ndarray | None = None
+    finger_bends: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "palm_position", _array(self.palm_position, (3,), "palm_position"))
+        object.__setattr__(self, "confidence", float(self.confidence))
+        if (self.finger_joints is None) == (self.finger_bends is None):
+            raise ValueError("give exactly one of finger_joints and finger_bends")
+        if self.finger_joints is not None:
+            object.__setattr__(
+                self, "finger_joints", _array(self.finger_joints, (5, 4, 3), "finger_joints")
+            )
+        else:
+            object.__setattr__(self, "finger_bends", _array(self.finger_bends, (5,), "finger_bends"))
+
+    def is_finite(self) -> bool:
+        """True when no value of this sample is NaN or infinite."""
+        fingers = self.finger_joints if self.finger_joints is not None else self.finger_bends
+        return bool(
+            np.isfinite(self.confidence)
+            and np.isfinite(self.palm_position).all()
+            and np.isfinite(fingers).all()
+        )
+
+
+def _array(values, shape: tuple[int, ...], name: str) -> np.ndarray:
+    array = np.array(values, dtype=float)
+    if array.shape != shape:
+        raise ValueError(f"{name} must have shape {shape}, got {array.shape}")
+    array.flags.writeable = False
+    return array
+
+
+@dataclass(frozen=True)
+class HandFrame:
+    """One timestamped device sample: timestamp in seconds (device clock), each hand or None."""
+
+    timestamp: float
+    left: HandState | None = None
+    right: HandState | None = None
+
+    def hand(self, side: str) -> HandState | None:
+        """The hand of side "left" or "right"."""
+        if side not in SIDES:
+            raise ValueError(f"side must be 'left' or 'right', got {side!r}")
+        return self.left if side == "left" else self.right
+
+
+def finger_flexion(joints: np.ndarray) -> np.ndarray:
+    """Total flexion angle of each finger's mcp -> pip -> dip -> tip polyline, in degrees.
+
+    joints: (..., 4, 3) joint positions (mcp, pip, dip, tip). Returns (...,): the sum of the
+    angles between consecutive bones (at pip and at dip), 0 for a straight finger, about 160-170
+    for a fist in the Leap recordings. A zero-length bone gives NaN.
+    """
+    bones = np.diff(np.asarray(joints, dtype=float), axis=-2)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        bones = bones / np.linalg.norm(bones, axis=-1, keepdims=True)
+    cosines = np.clip(np.sum(bones[..., :-1, :] * bones[..., 1:, :], axis=-1), -1.0, 1.0)
+    return np.degrees(np.arccos(cosines)).sum(axis=-1)
