@@ -1,0 +1,137 @@
+"""The control parameters of METHOD.md Table 2, and the scripted-slider file that replays them."""
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+
+def _vector(values, size: int | None = None) -> np.ndarray:
+    array = np.asarray(values, dtype=float).reshape(-1)
+    if size is not None and array.shape != (size,):
+        raise ValueError(f"expected {size} values, got {array.size}")
+    if not np.isfinite(array).all() or (np.abs(array) > 1.0).any():
+        raise ValueError(f"values must be finite and in [-1, 1], got {array.tolist()}")
+    return array
+
+
+@dataclass(frozen=True, eq=False)
+class Controls:
+    """One frame of control parameters, all in [-1, 1] (METHOD.md Table 2).
+
+    theta (k,): pose-control PC weights. phi (n',): key-pose PC weights of the current action.
+    t: action execution time; t <= 0 means no action, t in (0, 1] the target normalised time.
+    s (2,): point in the action selection space. execute: the mouse fallback's "play the
+    action" trigger (the hand pipeline drives t directly and leaves it False).
+    """
+
+    theta: np.ndarray
+    phi: np.ndarray
+    t: float = 0.0
+    s: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    execute: bool = False
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "theta", _vector(self.theta))
+        object.__setattr__(self, "phi", _vector(self.phi))
+        object.__setattr__(self, "s", _vector(self.s, 2))
+        object.__setattr__(self, "t", float(_vector([self.t])[0]))
+        if not isinstance(self.execute, (bool, np.bool_)):
+            raise ValueError(f"execute must be true or false, got {self.execute!r}")
+        object.__setattr__(self, "execute", bool(self.execute))
+        for array in (self.theta, self.phi, self.s):
+            array.flags.writeable = False
+
+    @classmethod
+    def neutral(cls, k: int, n_phi: int) -> Controls:
+        """All zero: the average pose, the average key pose, no action, s at the origin."""
+        return cls(np.zeros(k), np.zeros(n_phi))
+
+    def to_dict(self) -> dict:
+        """The JSON-ready form of one line of a controls file (without dt)."""
+        return {
+            "theta": self.theta.tolist(),
+            "phi": self.phi.tolist(),
+            "t": self.t,
+            "s": self.s.tolist(),
+            "execute": self.execute,
+        }
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Controls):
+            return NotImplemented
+        return (
+            np.array_equal(self.theta, other.theta)
+            and np.array_equal(self.phi, other.phi)
+            and self.t == other.t
+            and np.array_equal(self.s, other.s)
+            and self.execute == other.execute
+        )
+
+    __hash__ = None  # arrays inside: equal by value, not hashable
+
+
+_KEYS = {"dt", "theta", "phi", "t", "s", "execute"}
+
+
+def _padded(values, size: int, name: str) -> list:
+    if not isinstance(values, list):
+        raise ValueError(f"{name} must be a list")
+    if len(values) > size:
+        raise ValueError(f"{name} has {len(values)} values, more than {size}")
+    return values + [0.0] * (size - len(values))
+
+
+def read_controls_jsonl(
+    path: str | Path, k: int | None = None, n_phi: int | None = None
+) -> list[tuple[float, Controls]]:
+    """Read a scripted-slider file: JSON Lines, one step per line.
+
+    Each line: {"dt": seconds >= 0, "theta": [k floats], "phi": [n' floats], "t": float,
+    "s": [x, y], "execute": bool}; only dt is required (the rest default to zero / false),
+    values in [-1, 1], blank lines are skipped. theta and phi are padded with zeros to k and n_phi
+    (default: the longest list in the file). Returns [(dt, Controls), ...].
+    A bad line raises ValueError naming the file and the line number.
+    """
+    path = Path(path)
+    rows: list[tuple[int, dict]] = []
+    with path.open(encoding="utf-8") as handle:
+        for number, line in enumerate(handle, start=1):
+            if not line.strip():
+                continue
+            try:
+                row = json.loads(line)
+                if not isinstance(row, dict):
+                    raise ValueError("a line must be a JSON object")
+                unknown = set(row) - _KEYS
+                if unknown:
+                    raise ValueError(f"unknown keys {sorted(unknown)}")
+                if "dt" not in row:
+                    raise ValueError("missing dt")
+            except ValueError as error:
+                raise ValueError(f"{path}:{number}: {error}") from None
+            rows.append((number, row))
+    if k is None:
+        k = max((len(row.get("theta", [])) for _, row in rows), default=0)
+    if n_phi is None:
+        n_phi = max((len(row.get("phi", [])) for _, row in rows), default=0)
+    steps = []
+    for number, row in rows:
+        try:
+            dt = float(row["dt"])
+            if not math.isfinite(dt) or dt < 0:
+                raise ValueError(f"dt must be a finite number >= 0, got {row['dt']!r}")
+            controls = Controls(
+                theta=_padded(row.get("theta", []), k, "theta"),
+                phi=_padded(row.get("phi", []), n_phi, "phi"),
+                t=row.get("t", 0.0),
+                s=row.get("s", [0.0, 0.0]),
+                execute=row.get("execute", False),
+            )
+        except (TypeError, ValueError) as error:
+            raise ValueError(f"{path}:{number}: {error}") from None
+        steps.append((dt, controls))
+    return steps
