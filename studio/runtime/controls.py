@@ -10,7 +10,9 @@ import numpy as np
 
 
 def _vector(values, size: int | None = None) -> np.ndarray:
-    array = np.asarray(values, dtype=float).reshape(-1)
+    array = np.asarray(values, dtype=float)
+    if array.ndim != 1:
+        raise ValueError(f"expected a flat list of numbers, got {values!r}")
     if size is not None and array.shape != (size,):
         raise ValueError(f"expected {size} values, got {array.size}")
     if not np.isfinite(array).all() or (np.abs(array) > 1.0).any():
@@ -38,7 +40,7 @@ class Controls:
         object.__setattr__(self, "theta", _vector(self.theta))
         object.__setattr__(self, "phi", _vector(self.phi))
         object.__setattr__(self, "s", _vector(self.s, 2))
-        object.__setattr__(self, "t", float(_vector([self.t])[0]))
+        object.__setattr__(self, "t", float(_vector(np.reshape(self.t, 1))[0]))
         if not isinstance(self.execute, (bool, np.bool_)):
             raise ValueError(f"execute must be true or false, got {self.execute!r}")
         object.__setattr__(self, "execute", bool(self.execute))

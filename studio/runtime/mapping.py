@@ -38,7 +38,7 @@ def check_dofs(dofs: Sequence[str | None]) -> tuple[str | None, ...]:
     return dofs
 
 
-def hand_inputs(position: np.ndarray, bends: np.ndarray) -> np.ndarray:
+def dof_values(position: np.ndarray, bends: np.ndarray) -> np.ndarray:
     """Normalised palm position (3,) in device axes and bends (5,) -> the 8 HAND_DOFS values."""
     return np.concatenate([np.asarray(position, dtype=float) * DEVICE_TO_FORWARD, bends])
 

@@ -22,7 +22,7 @@ from studio.runtime.mapping import (
     DEFAULT_THETA_DOFS,
     HAND_DOFS,
     check_dofs,
-    hand_inputs,
+    dof_values,
     map_controls,
 )
 
@@ -104,7 +104,7 @@ class InputPipeline:
         if hand is None or not hand.is_finite() or hand.confidence < self.settings.min_confidence:
             return None
         calibration = self.calibration.hand(side)
-        raw = hand_inputs(calibration.normalise_position(hand.palm_position), calibration.bends(hand))
+        raw = dof_values(calibration.normalise_position(hand.palm_position), calibration.bends(hand))
         return raw if np.isfinite(raw).all() else None
 
     def hand_inputs(self, side: str) -> np.ndarray:
