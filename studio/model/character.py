@@ -1,0 +1,85 @@
+"""The character a project animates, and the local frame of each example motion (METHOD §3)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from studio.motion.kinematics import forward_kinematics
+from studio.motion.motion import Motion
+from studio.motion.roles import JointRoles
+from studio.motion.skeleton import Skeleton
+
+UP = np.array([0.0, 1.0, 0.0])
+
+
+@dataclass(frozen=True, eq=False)
+class Character:
+    """A skeleton with its joint roles and its scale (metres per file unit)."""
+
+    skeleton: Skeleton
+    roles: JointRoles
+    metres_per_unit: float
+
+    @property
+    def rest_translations(self) -> np.ndarray:
+        """(J, 3) bone offsets in metres."""
+        return self.skeleton.offsets * self.metres_per_unit
+
+    def transforms(self, motion: Motion, frames) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """World positions (N, J, 3) in metres, world (N, J, 3, 3) and local (N, J, 3, 3) rotations."""
+        local = motion.local_rotations()[frames]
+        positions, world = forward_kinematics(
+            local, motion.translations[frames] * self.metres_per_unit, self.skeleton.parents
+        )
+        return positions, world, local
+
+
+def yaw_matrix(yaw: float | np.ndarray) -> np.ndarray:
+    """Rotation about +Y by `yaw` radians: (3, 3), or (N, 3, 3) for an array (0 = facing +Z)."""
+    return Rotation.from_euler("Y", np.atleast_1d(yaw)).as_matrix().reshape(np.shape(yaw) + (3, 3))
+
+
+@dataclass(frozen=True)
+class LocalFrame:
+    """An example motion's local frame: origin at the base foot's initial position on the ground,
+    z along the initial body orientation (horizontal), y up, x = y × z (right-handed, det = +1)."""
+
+    origin: np.ndarray  # (3,) metres, y = 0
+    yaw: float  # radians about +Y, 0 = +Z, positive toward +X
+
+    @property
+    def matrix(self) -> np.ndarray:
+        """(3, 3) columns x, y, z of the frame in world axes."""
+        return yaw_matrix(self.yaw)
+
+    def to_local(self, positions: np.ndarray, rotations: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """World (..., 3) positions and (..., 3, 3) rotations expressed in this frame."""
+        m = self.matrix
+        return (positions - self.origin) @ m, m.T @ rotations
+
+
+def facing_yaw(character: Character, positions: np.ndarray) -> float:
+    """Body orientation estimate in radians from one frame's joint positions (J, 3): the
+    horizontal direction left × up, with 'left' the mean of the hip line and the shoulder line."""
+    roles = character.roles
+    left = (positions[roles["hip_l"]] - positions[roles["hip_r"]]) + (
+        positions[roles["upper_arm_l"]] - positions[roles["upper_arm_r"]]
+    )
+    forward = np.cross(left, UP)
+    return float(np.arctan2(forward[0], forward[2]))
+
+
+def local_frame(
+    character: Character, motion: Motion, start: int, base_foot: str, yaw_deg: float | None
+) -> LocalFrame:
+    """The frame of an example motion whose first frame is `start` (METHOD §3).
+
+    base_foot: "left" or "right"; yaw_deg: the body orientation in degrees, or None for the
+    automatic estimate (`facing_yaw` at the first frame).
+    """
+    positions = character.transforms(motion, [start])[0][0]
+    ankle = positions[character.roles["ankle_l" if base_foot == "left" else "ankle_r"]]
+    yaw = facing_yaw(character, positions) if yaw_deg is None else np.radians(yaw_deg)
+    return LocalFrame(origin=np.array([ankle[0], 0.0, ankle[2]]), yaw=float(yaw))

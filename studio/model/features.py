@@ -1,0 +1,216 @@
+"""Pose feature vectors (METHOD §3) and their decoding with two-bone leg IK.
+
+A feature vector f (D,) holds, in the local frame of its example motion:
+pelvis position (3) and orientation (3), each foot's (ankle's) position (3) and orientation (3),
+each knee's swivel angle (1), and the local rotation of every upper-body joint (3 each; also the
+fixed pelvis-to-hip bones some skeletons have). Positions are metres, angles radians.
+
+Rotations are Euler angles (intrinsic YZX: the middle axis is roll, which bodies rarely turn by
+90°) of the deviation from one reference rotation per joint for the whole project, the joint's
+mean over the examples: R = R_ref · Δ for joint rotations, R = Δ · R_ref for the pelvis and feet
+(so their Δ axes are the frame's x, y, z). Angles stay small and far from gimbal lock.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from .character import Character, yaw_matrix
+from .legs import _cross, _unit, aim_rotation, solve_knee, swivel_angle
+
+EULER = "YZX"
+SIDES = ("l", "r")
+DOWN = np.array([0.0, -1.0, 0.0])
+FORWARD = np.array([0.0, 0.0, 1.0])
+
+
+def _to_euler(matrices: np.ndarray) -> np.ndarray:
+    flat = Rotation.from_matrix(matrices.reshape(-1, 3, 3)).as_euler(EULER)
+    return flat.reshape(matrices.shape[:-2] + (3,))
+
+
+def _from_euler(angles: np.ndarray) -> np.ndarray:
+    flat = Rotation.from_euler(EULER, angles.reshape(-1, 3)).as_matrix()
+    return flat.reshape(angles.shape[:-1] + (3, 3))
+
+
+def _mean_rotation(matrices: np.ndarray) -> np.ndarray:
+    """(N, 3, 3) -> (3, 3) chordal mean rotation (scipy's Rotation.mean)."""
+    return Rotation.from_matrix(matrices).mean().as_matrix()
+
+
+@dataclass(frozen=True)
+class Pose:
+    """Decoded poses: world positions (N, J, 3) metres, world and local rotations (N, J, 3, 3)."""
+
+    global_positions: np.ndarray
+    global_rotations: np.ndarray
+    local_rotations: np.ndarray
+
+    def __getitem__(self, i) -> "Pose":
+        return Pose(self.global_positions[i], self.global_rotations[i], self.local_rotations[i])
+
+
+class FeatureSpace:
+    """Encode and decode poses of one character with project-wide reference rotations."""
+
+    def __init__(self, character: Character, positions: np.ndarray, world: np.ndarray, local: np.ndarray):
+        """Fit the references from example poses in their local frames: positions (N, J, 3)
+        metres, world (N, J, 3, 3) and local (N, J, 3, 3) rotations."""
+        self.character = character
+        roles, skeleton = character.roles, character.skeleton
+        self.pelvis = roles["pelvis"]
+        self.legs = {side: roles.leg(side)[:3] for side in SIDES}
+        leg_joints = {j for leg in self.legs.values() for j in leg}
+        hip_paths = [j for side in SIDES for j in self._path(self.pelvis, self.legs[side][0])]
+        self.joints = sorted(set(roles.upper_body) | set(hip_paths))  # rotation features
+        self.ancestors = self._path(-1, self.pelvis)
+        self.generic = [j for j in range(skeleton.num_joints)
+                        if j not in leg_joints and j != self.pelvis and j not in self.ancestors]
+        self.rest_local = np.stack([_mean_rotation(local[:, j]) for j in range(skeleton.num_joints)])
+        self.ref_pelvis = _mean_rotation(world[:, self.pelvis])
+        self.ref_ankle = {s: _mean_rotation(world[:, self.legs[s][2]]) for s in SIDES}
+        self.knee_forward = {s: self._knee_forward(s, positions, world) for s in SIDES}
+        offsets = character.rest_translations
+        self.bone = {s: (np.linalg.norm(offsets[self.legs[s][1]]), np.linalg.norm(offsets[self.legs[s][2]]))
+                     for s in SIDES}
+        n = 3 * len(self.joints)
+        self.layout = {"pelvis_position": slice(0, 3), "pelvis_rotation": slice(3, 6)}
+        for i, s in enumerate(SIDES):
+            self.layout[f"foot_{s}_position"] = slice(6 + 6 * i, 9 + 6 * i)
+            self.layout[f"foot_{s}_rotation"] = slice(9 + 6 * i, 12 + 6 * i)
+            self.layout[f"knee_{s}_swivel"] = slice(18 + i, 19 + i)
+        self.layout["joint_rotations"] = slice(20, 20 + n)
+        self.size = 20 + n
+
+    def _path(self, top: int, joint: int) -> list[int]:
+        """Joints strictly between `top` and `joint` on the chain (top = -1: the whole chain)."""
+        path, j = [], int(self.character.skeleton.parents[joint])
+        while j != top and j >= 0:
+            path.append(j)
+            j = int(self.character.skeleton.parents[j])
+        return path[::-1]
+
+    def _knee_forward(self, side: str, positions: np.ndarray, world: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The knee's forward direction in the thigh's and in the shin's frame (unit, ⟂ bone)."""
+        hip, knee, ankle = self.legs[side]
+        axis = _unit(positions[:, ankle] - positions[:, hip])
+        offset = positions[:, knee] - positions[:, hip]
+        perp = offset - np.sum(offset * axis, axis=-1, keepdims=True) * axis
+        bent = np.linalg.norm(perp, axis=-1) > 0.01
+        if bent.any():
+            direction = _unit(perp[bent])
+            frames = (world[bent, hip], world[bent, knee])
+        else:  # never bent: the pelvis forward stands in
+            direction = (world[:, self.pelvis] @ np.linalg.inv(self.ref_pelvis) @ FORWARD)
+            frames = (world[:, hip], world[:, knee])
+        result = []
+        for joint, rot in zip((knee, ankle), frames):
+            local = np.einsum("nba,nb->na", rot, direction).mean(axis=0)
+            bone = _unit(self.character.rest_translations[joint])
+            result.append(_unit(local - local @ bone * bone))
+        return tuple(result)
+
+    # ------------------------------------------------------------------ encode
+    def encode(self, positions: np.ndarray, world: np.ndarray, local: np.ndarray) -> np.ndarray:
+        """(N, D) feature vectors of poses given in their example's local frame.
+
+        positions (N, J, 3) metres, world (N, J, 3, 3), local (N, J, 3, 3) rotations.
+        """
+        n = positions.shape[0]
+        f = np.empty((n, self.size))
+        pelvis_rot = world[:, self.pelvis]
+        f[:, 0:3] = positions[:, self.pelvis]
+        deltas = [pelvis_rot @ self.ref_pelvis.T]
+        delta_pelvis = deltas[0]
+        down, forward = delta_pelvis @ DOWN, delta_pelvis @ FORWARD
+        for i, s in enumerate(SIDES):
+            hip, knee, ankle = self.legs[s]
+            f[:, 6 + 6 * i: 9 + 6 * i] = positions[:, ankle]
+            deltas.append(world[:, ankle] @ self.ref_ankle[s].T)
+            knee_forward = world[:, hip] @ self.knee_forward[s][0]
+            f[:, 18 + i] = swivel_angle(positions[:, hip], positions[:, knee], positions[:, ankle],
+                                        knee_forward, down, forward)
+        euler = _to_euler(np.stack(deltas, axis=1))
+        f[:, 3:6] = euler[:, 0]
+        f[:, 9:12], f[:, 15:18] = euler[:, 1], euler[:, 2]
+        joint_deltas = np.swapaxes(self.rest_local[self.joints], -1, -2) @ local[:, self.joints]
+        f[:, 20:] = _to_euler(joint_deltas).reshape(n, -1)
+        return f
+
+    # ------------------------------------------------------------------ decode
+    def decode(self, f: np.ndarray, position=(0.0, 0.0, 0.0), yaw: float = 0.0) -> Pose:
+        """Poses from feature vectors (N, D) or (D,), placed at the character's position (3,)
+        metres and heading `yaw` radians; legs rebuilt by two-bone IK (METHOD §3)."""
+        single = f.ndim == 1
+        f = np.atleast_2d(f)
+        n, skeleton = f.shape[0], self.character.skeleton
+        offsets = self.character.rest_translations
+        parents = skeleton.parents
+        deltas = _from_euler(np.stack([f[:, 3:6], f[:, 9:12], f[:, 15:18]], axis=1))
+        local = np.broadcast_to(self.rest_local, (n,) + self.rest_local.shape).copy()
+        local[:, self.joints] = self.rest_local[self.joints] @ _from_euler(f[:, 20:].reshape(n, -1, 3))
+        positions = np.zeros((n, skeleton.num_joints, 3))
+        world = np.zeros((n, skeleton.num_joints, 3, 3))
+
+        for j in self.ancestors:  # above the pelvis: rest offsets, no rotation
+            p = parents[j]
+            positions[:, j] = offsets[j] if p < 0 else positions[:, p] + offsets[j]
+            world[:, j] = np.eye(3)
+            local[:, j] = np.eye(3)
+        pelvis_rot = deltas[:, 0] @ self.ref_pelvis
+        positions[:, self.pelvis] = f[:, 0:3]
+        world[:, self.pelvis] = pelvis_rot
+        parent = parents[self.pelvis]
+        local[:, self.pelvis] = pelvis_rot if parent < 0 else world[:, parent].swapaxes(-1, -2) @ pelvis_rot
+        down, forward = deltas[:, 0] @ DOWN, deltas[:, 0] @ FORWARD
+
+        hips = {self.legs[s][0]: s for s in SIDES}
+        for j in range(skeleton.num_joints):
+            p = parents[j]
+            if j in self.generic:
+                world[:, j] = world[:, p] @ local[:, j]
+                positions[:, j] = positions[:, p] + world[:, p] @ offsets[j]
+            elif j in hips:
+                self._solve_leg(hips[j], f, deltas, down, forward, positions, world, local)
+        world, positions = self._place(world, positions, position, yaw)
+        pose = Pose(positions, world, local)
+        return pose[0] if single else pose
+
+    def _solve_leg(self, side, f, deltas, down, forward, positions, world, local) -> None:
+        i = SIDES.index(side)
+        hip, knee, ankle = self.legs[side]
+        parent = self.character.skeleton.parents[hip]
+        offsets = self.character.rest_translations
+        positions[:, hip] = positions[:, parent] + world[:, parent] @ offsets[hip]
+        knee_pos, ankle_pos, bend = solve_knee(positions[:, hip], f[:, 6 + 6 * i: 9 + 6 * i], f[:, 18 + i],
+                                               *self.bone[side], down, forward)
+        thigh_fwd, shin_fwd = self.knee_forward[side]
+        rest_thigh = world[:, parent] @ self.rest_local[hip]
+        world[:, hip] = aim_rotation(rest_thigh, _unit(offsets[knee]), thigh_fwd, knee_pos - positions[:, hip], bend)
+        rest_shin = world[:, hip] @ self.rest_local[knee]
+        world[:, knee] = aim_rotation(rest_shin, _unit(offsets[ankle]), shin_fwd, ankle_pos - knee_pos, bend)
+        world[:, ankle] = deltas[:, 1 + i] @ self.ref_ankle[side]
+        positions[:, knee] = positions[:, hip] + world[:, hip] @ offsets[knee]
+        positions[:, ankle] = positions[:, knee] + world[:, knee] @ offsets[ankle]
+        for child, par in ((hip, parent), (knee, hip), (ankle, knee)):
+            local[:, child] = world[:, par].swapaxes(-1, -2) @ world[:, child]
+
+    @staticmethod
+    def _place(world, positions, position, yaw):
+        m = yaw_matrix(float(yaw))
+        return m @ world, positions @ m.T + np.asarray(position, dtype=float)
+
+    # ------------------------------------------------------------------ reframe
+    def reframe(self, f: np.ndarray, origin: np.ndarray, turn: float) -> np.ndarray:
+        """The same poses (..., D) expressed in a frame whose origin is `origin` (3,) and whose
+        heading is turned by `turn` radians, both given in the current frame."""
+        f = np.array(f, dtype=float)
+        back = yaw_matrix(-float(turn))
+        for name in ("pelvis", "foot_l", "foot_r"):
+            pos, rot = self.layout[f"{name}_position"], self.layout[f"{name}_rotation"]
+            f[..., pos] = (f[..., pos] - origin) @ back.T
+            f[..., rot] = _to_euler(back @ _from_euler(f[..., rot]))
+        return f

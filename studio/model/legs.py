@@ -1,0 +1,107 @@
+"""Knee swivel angle and analytic two-bone leg IK (METHOD §3).
+
+The swivel is the rotation of the knee about the hip–ankle axis a, measured from a reference
+direction carried along with the leg: the pelvis' forward direction, turned by the minimal
+rotation that takes the pelvis' down direction onto a. That reference is defined for every leg
+direction except straight up, so kicks and steps are as well-defined as standing legs.
+
+Straight knees have no knee offset to measure. The angle is taken of k⊥ + ε·ŵ, where k⊥ is the
+knee's offset from the axis and ŵ the thigh's own knee-forward direction (a fixed vector in the
+thigh's frame) projected off the axis, with ε = 0.01 mm: a bent knee's angle moves by a negligible
+amount, and a straight knee keeps the swivel its thigh has, so it never jumps.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+KNEE_EPSILON_M = 1e-5
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Cross product over the last axis (numpy.cross without its per-call axis handling)."""
+    return a[..., [1, 2, 0]] * b[..., [2, 0, 1]] - a[..., [2, 0, 1]] * b[..., [1, 2, 0]]
+
+
+def _perpendicular(v: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    return v - np.sum(v * axis, axis=-1, keepdims=True) * axis
+
+
+def swivel_reference(axis: np.ndarray, pelvis_down: np.ndarray, pelvis_forward: np.ndarray) -> np.ndarray:
+    """(N, 3) unit reference direction ⟂ axis: pelvis_forward turned by the rotation down -> axis.
+
+    axis, pelvis_down, pelvis_forward: (N, 3) unit vectors (pelvis_forward ⟂ pelvis_down).
+    """
+    cross = _cross(pelvis_down, axis)
+    sin = np.linalg.norm(cross, axis=-1, keepdims=True)
+    cos = np.sum(pelvis_down * axis, axis=-1, keepdims=True)
+    angle = np.arctan2(sin, cos)
+    rotvec = np.where(sin > 1e-12, cross / np.maximum(sin, 1e-300), 0.0) * angle
+    turned = Rotation.from_rotvec(rotvec.reshape(-1, 3)).apply(pelvis_forward.reshape(-1, 3))
+    return _unit(_perpendicular(turned.reshape(axis.shape), axis))
+
+
+def swivel_angle(
+    hip: np.ndarray, knee: np.ndarray, ankle: np.ndarray, knee_forward: np.ndarray,
+    pelvis_down: np.ndarray, pelvis_forward: np.ndarray,
+) -> np.ndarray:
+    """(N,) knee swivel in radians about the hip->ankle axis.
+
+    hip, knee, ankle: (N, 3) joint positions (metres); knee_forward: (N, 3) the thigh's
+    knee-forward direction in world axes (unit); pelvis_down/forward: (N, 3) unit.
+    """
+    axis = _unit(ankle - hip)
+    ref = swivel_reference(axis, pelvis_down, pelvis_forward)
+    v = _perpendicular(knee - hip, axis) + KNEE_EPSILON_M * _perpendicular(knee_forward, axis)
+    return np.arctan2(np.sum(_cross(ref, v) * axis, axis=-1), np.sum(ref * v, axis=-1))
+
+
+def solve_knee(
+    hip: np.ndarray, ankle_target: np.ndarray, swivel: np.ndarray, thigh: float, shin: float,
+    pelvis_down: np.ndarray, pelvis_forward: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Two-bone IK: knee and reached ankle positions (N, 3) for hip -> knee -> ankle, and the
+    unit direction (N, 3) ⟂ the hip–ankle axis toward which the knee bends.
+
+    The knee lies in the plane through the hip–ankle axis turned by `swivel` (N,) from the
+    reference. Unreachable targets are clamped: the hip–ankle distance is limited to
+    [|thigh − shin|, thigh + shin] along the same direction, so the foot stops on the sphere
+    the leg can reach and the knee goes straight (too far) or fully folded (too near).
+    """
+    delta = ankle_target - hip
+    dist = np.linalg.norm(delta, axis=-1)
+    axis = delta / np.maximum(dist, 1e-12)[:, None]
+    dist = np.clip(dist, abs(thigh - shin), thigh + shin)
+    along = (thigh**2 - shin**2 + dist**2) / (2.0 * np.maximum(dist, 1e-12))
+    radial = np.sqrt(np.maximum(thigh**2 - along**2, 0.0))
+    ref = swivel_reference(axis, pelvis_down, pelvis_forward)
+    bend = np.cos(swivel)[:, None] * ref + np.sin(swivel)[:, None] * _cross(axis, ref)
+    knee = hip + along[:, None] * axis + radial[:, None] * bend
+    return knee, hip + dist[:, None] * axis, bend
+
+
+def aim_rotation(
+    current: np.ndarray, bone_local: np.ndarray, forward_local: np.ndarray,
+    bone_target: np.ndarray, forward_target: np.ndarray,
+) -> np.ndarray:
+    """(N, 3, 3) world rotations whose local bone axis points at bone_target (N, 3) and whose
+    local forward axis lies toward forward_target (N, 3), projected ⟂ the bone.
+
+    bone_local, forward_local: (3,) directions in the joint's own frame; `current` (N, 3, 3)
+    is returned where the forward target is parallel to the bone (no twist information).
+    """
+    def frame(bone, forward):
+        b = _unit(bone)
+        f = _perpendicular(forward, b)
+        norm = np.linalg.norm(f, axis=-1, keepdims=True)
+        f = f / np.maximum(norm, 1e-300)
+        return np.stack([b, f, _cross(b, f)], axis=-1), norm[..., 0]
+
+    local, _ = frame(bone_local[None], forward_local[None])
+    world, norm = frame(bone_target, forward_target)
+    rotations = world @ np.swapaxes(local, -1, -2)
+    return np.where((norm > 1e-9)[:, None, None], rotations, current)
