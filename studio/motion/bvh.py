@@ -148,11 +148,9 @@ def _read_hierarchy(header: _Header) -> Skeleton:
                 raise header.error(f"expected at most 6 channels per joint, found {count}")
             if len(joint_channels) != count:
                 raise header.error(f"CHANNELS declares {count} channels but lists {len(joint_channels)}")
-            for ch in joint_channels:
-                if ch not in KNOWN_CHANNELS:
-                    raise header.error(
-                        f"unknown channel {ch!r}, expected one of {', '.join(KNOWN_CHANNELS)}"
-                    )
+            unknown = [ch for ch in joint_channels if ch not in KNOWN_CHANNELS]
+            if unknown:
+                raise header.error(f"unknown channel {unknown[0]!r}, expected one of {', '.join(KNOWN_CHANNELS)}")
             if len(set(joint_channels)) != count:
                 raise header.error(f"repeated channel in {' '.join(joint_channels)}")
             channels.append(joint_channels)
@@ -328,9 +326,6 @@ def dumps(motion: Motion) -> str:
     skeleton = motion.skeleton
     out = io.StringIO()
     out.write("HIERARCHY\n")
-    ends_by_parent: dict[int, list[int]] = {}
-    for e, p in enumerate(skeleton.end_sites):
-        ends_by_parent.setdefault(int(p), []).append(e)
 
     def write_joint(j: int, depth: int) -> None:
         pad = "  " * depth
@@ -340,7 +335,7 @@ def dumps(motion: Motion) -> str:
         out.write(f"{pad}  CHANNELS {len(skeleton.channels[j])} {' '.join(skeleton.channels[j])}".rstrip() + "\n")
         for c in skeleton.children(j):
             write_joint(c, depth + 1)
-        for e in ends_by_parent.get(j, []):
+        for e in np.flatnonzero(skeleton.end_sites == j):
             out.write(f"{pad}  End Site\n{pad}  {{\n")
             out.write(f"{pad}    OFFSET {_format_offset(skeleton.end_offsets[e])}\n{pad}  }}\n")
         out.write(f"{pad}}}\n")
