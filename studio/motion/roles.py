@@ -12,14 +12,17 @@ file calls its pelvis "Hips"), so roles come from the tree and its bone lengths:
   takes the last two long bones: hip-knee-ankle, upper arm-forearm-hand. The joint before the upper
   arm is the clavicle, the joint after the ankle the toes. Joints at the same place (zero offset)
   count as one, named by the first of them (CMU: LeftHand, not LeftFingerBase).
-- head chain: neck is its first joint, head the joint where it branches or ends (a skeleton with no
-  neck joint, like AV_8Walk, gets neck = head).
+- head chain: the shortest branch at the chest (or the only one with a joint named "head": an arm
+  cut down to its clavicle is shorter); neck is its first joint, head the joint where it branches or
+  ends (a skeleton with no neck joint, like AV_8Walk, gets neck = head). A chain of fewer than two
+  bones is no limb: its roles stay missing.
 Left/right come from names where they are unambiguous ("Left", "_L", "LThumb"), otherwise from
 geometry: the character's left is up x forward (BVH: +X when it faces +Z with Y up), forward from
 the feet (ankle -> toes, or the knees' bend), measured on real frames when `positions` are given.
 """
 from __future__ import annotations
 
+import functools
 import re
 from dataclasses import dataclass
 
@@ -147,6 +150,14 @@ class _Tree:
     def branch(self, c: int) -> float:
         return float(self.bone[c] + self.reach[c])
 
+    def subtree(self, j: int) -> set[int]:
+        """`j` and its descendants."""
+        inside = {j}
+        for k in range(j + 1, len(self.parents)):
+            if self.parents[k] in inside:
+                inside.add(k)
+        return inside
+
     def significant(self, j: int) -> list[int]:
         return [c for c in self.kids[j] if self.branch(c) >= SIGNIFICANT * self.span]
 
@@ -164,22 +175,23 @@ class _Tree:
         return k
 
 
-def _limb(tree: _Tree, start: int) -> tuple[dict[str, int], list[int]]:
-    """Joints of one limb from its first joint: {'before','top','mid','end','after'} -> joint, and its chain."""
+def _limb(tree: _Tree, start: int) -> tuple[dict[str, int], list[int]] | None:
+    """Joints of one limb from its first joint: {'before','top','mid','end','after'} -> joint, and its chain.
+
+    None when the chain has fewer than two bones (an arm cut down to its clavicle).
+    """
     path = tree.chain(start)
     e = tree.group_start(path, len(path) - 1)
     longest = max(tree.bone[j] for j in path)
     while e > 0 and tree.bone[path[e]] < SHORT_TAIL * longest:
         e = tree.group_start(path, e - 1)
-    found = {"end": path[e]}
-    if e > 0:
-        m = tree.group_start(path, e - 1)
-        found["mid"] = path[m]
-        if m > 0:
-            t = tree.group_start(path, m - 1)
-            found["top"] = path[t]
-            if t > 0:
-                found["before"] = path[tree.group_start(path, t - 1)]
+    if e == 0 or tree.group_start(path, e - 1) == 0:
+        return None  # fewer than two bones: a stump, not a limb
+    m = tree.group_start(path, e - 1)
+    t = tree.group_start(path, m - 1)
+    found = {"end": path[e], "mid": path[m], "top": path[t]}
+    if t > 0:
+        found["before"] = path[tree.group_start(path, t - 1)]
     after = next((j for j in path[e + 1:] if tree.bone[j] > 1e-6 * tree.span), None)
     if after is not None:
         found["after"] = after
@@ -221,6 +233,13 @@ def _sides_by_geometry(joints: list[int], base: int, left: np.ndarray, positions
     return [first, "r" if first == "l" else "l"][: len(joints)]
 
 
+def _head_branch(tree: _Tree, starts: list[int], names: list[str]) -> int:
+    """Of the branches leaving the chest, the one holding the head: the shortest, unless exactly one
+    of them has a joint named "head" (an arm cut down to a stump is shorter than the head)."""
+    named = [c for c in starts if any("head" in names[j].lower() for j in tree.subtree(c))]
+    return named[0] if len(named) == 1 else min(starts, key=tree.branch)
+
+
 def _rest_positions(skeleton: Skeleton) -> np.ndarray:
     """(1, J, 3) joint positions with every rotation zero."""
     positions = np.zeros((skeleton.num_joints, 3))
@@ -242,7 +261,7 @@ def _detect(skeleton: Skeleton, positions: np.ndarray) -> tuple[dict[str, int], 
     index["pelvis"] = pelvis
     spine_start = max(branches, key=lambda c: (tree.leaves[c], tree.branch(c)))
     leg_starts = sorted((c for c in branches if c != spine_start), key=tree.branch, reverse=True)[:2]
-    legs = [_limb(tree, c) for c in leg_starts]
+    legs = [limb for limb in map(functools.partial(_limb, tree), leg_starts) if limb]
 
     chest = spine_start
     while len(tree.significant(chest)) == 1:
@@ -250,11 +269,12 @@ def _detect(skeleton: Skeleton, positions: np.ndarray) -> tuple[dict[str, int], 
     tops = tree.significant(chest)
     arms = []
     if tops:
-        head_start = min(tops, key=tree.branch)
+        head_start = _head_branch(tree, tops, skeleton.names)
         head_chain = tree.chain(head_start)
         index["head"] = head_chain[tree.group_start(head_chain, len(head_chain) - 1)]
         index["neck"] = head_chain[0]
-        arms = [_limb(tree, c) for c in sorted(tops, key=tree.branch, reverse=True) if c != head_start][:2]
+        arm_starts = sorted((c for c in tops if c != head_start), key=tree.branch, reverse=True)[:2]
+        arms = [limb for limb in map(functools.partial(_limb, tree), arm_starts) if limb]
     else:
         chest = None
 
