@@ -1,0 +1,22 @@
+"""The one error the project layer raises for a bad file or a bad edit."""
+from __future__ import annotations
+
+from pathlib import Path
+
+
+class ProjectError(ValueError):
+    """A project file or an edit that breaks the schema: names the file (when there is one) and the field.
+
+    ``str(error)`` reads ``<file>: <field>: <reason>``, e.g.
+    ``project.json: action_models[2].no_return: expected a number in [0, 1], found "abc"``.
+    """
+
+    def __init__(self, reason: str, *, field: str = "", file: str | Path | None = None) -> None:
+        self.reason = reason
+        self.field = field
+        self.file = None if file is None else str(file)
+        super().__init__(": ".join(part for part in (self.file, field, reason) if part))
+
+    def in_file(self, file: str | Path) -> ProjectError:
+        """The same error, told about the file it came from."""
+        return ProjectError(self.reason, field=self.field, file=file)

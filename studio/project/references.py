@@ -1,0 +1,96 @@
+"""Checks across fields: unique ids, references between parts, marks inside trims, files on disk."""
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from .errors import ProjectError
+from .values import describe
+
+if TYPE_CHECKING:
+    from .parts import MotionClip
+    from .project import Project
+
+
+def check_consistency(project: Project) -> None:
+    """Raise `ProjectError` (with the field path) at the first broken cross-field rule."""
+    clips = _unique(project.motions, "id", "motions")
+    for i, clip in enumerate(project.motions):
+        if clip.key_frame is not None:
+            _in_trim(clip, clip.key_frame, f"motions[{i}].key_frame")
+    pose = project.pose_model
+    seen = {}
+    for i, example in enumerate(pose.examples):
+        at = f"pose_model.examples[{i}]"
+        clip = _motion(clips, example.motion, f"{at}.motion")
+        _in_trim(clip, example.frame, f"{at}.frame")
+        if example in seen:
+            raise ProjectError(f"the same pose as pose_model.examples[{seen[example]}]", field=at)
+        seen[example] = i
+    _components(pose.assignment, pose.k, "pose_model.assignment", "k")
+    _unique(project.action_models, "name", "action_models")
+    for i, model in enumerate(project.action_models):
+        at = f"action_models[{i}]"
+        for j, motion_id in enumerate(model.examples):
+            clip = _motion(clips, motion_id, f"{at}.examples[{j}]")
+            if motion_id in model.examples[:j]:
+                raise ProjectError(f"motion {describe(motion_id)} is listed twice", field=f"{at}.examples[{j}]")
+            if clip.key_frame is None:
+                raise ProjectError(
+                    f"motion {describe(motion_id)} has no key_frame (an action example needs its primary key pose)",
+                    field=f"{at}.examples[{j}]",
+                )
+        _components(model.assignment, model.components, f"{at}.assignment", "components")
+
+
+def uses_of(project: Project, motion_id: str) -> list[str]:
+    """Field paths of every reference to motion ``motion_id``."""
+    uses = [f"pose_model.examples[{i}]" for i, e in enumerate(project.pose_model.examples) if e.motion == motion_id]
+    for i, model in enumerate(project.action_models):
+        uses += [f"action_models[{i}].examples[{j}]" for j, m in enumerate(model.examples) if m == motion_id]
+    return uses
+
+
+def check_files(project: Project, folder: Path) -> None:
+    """Raise `ProjectError` where the skeleton or a motion file is missing under ``folder``."""
+    paths = [("character.skeleton", project.character.skeleton)]
+    paths += [(f"motions[{i}].path", clip.path) for i, clip in enumerate(project.motions)]
+    for at, path in paths:
+        if path is not None and not (folder / path).is_file():
+            raise ProjectError(f"file not found: {folder / path}", field=at)
+
+
+def _unique(items: list, key: str, at: str) -> dict:
+    found: dict = {}
+    for i, item in enumerate(items):
+        value = getattr(item, key)
+        if value in found:
+            raise ProjectError(f"duplicate {key} {describe(value)} (also {at}[{found[value]}])", field=f"{at}[{i}].{key}")
+        found[value] = i
+    return {value: items[i] for value, i in found.items()}
+
+
+def _motion(clips: Mapping[str, MotionClip], motion_id: str, at: str) -> MotionClip:
+    if motion_id not in clips:
+        raise ProjectError(f"no motion with id {describe(motion_id)}", field=at)
+    return clips[motion_id]
+
+
+def _in_trim(clip: MotionClip, frame: int, at: str) -> None:
+    start, stop = clip.trim
+    if not start <= frame < stop:
+        raise ProjectError(f"expected a frame in the trim range [{start}, {stop}) of motion {describe(clip.id)}, found {frame}", field=at)
+
+
+def _components(assignment: Mapping[str, int], count: int, at: str, count_name: str) -> None:
+    owner: dict[int, str] = {}
+    for dof, component in assignment.items():
+        if component >= count:
+            raise ProjectError(
+                f"expected a component index in [0, {count}) ({count_name} = {count}), found {component}",
+                field=f"{at}.{dof}",
+            )
+        if component in owner:
+            raise ProjectError(f"component {component} is already assigned to {owner[component]}", field=f"{at}.{dof}")
+        owner[component] = dof
