@@ -25,3 +25,18 @@ def all_bvh_files() -> list[Path]:
     if len(files) < 60:
         raise RuntimeError(f"expected the 68 BVH files of {DATA}, found {len(files)}")
     return files
+
+
+@pytest.fixture(scope="session")
+def small_project(data_dir, tmp_path_factory) -> Path:
+    """A real project folder (see small_project.py), written once per session."""
+    from small_project import write_small_project
+
+    return write_small_project(data_dir, tmp_path_factory.mktemp("small_project"))
+
+
+@pytest.fixture(scope="session")
+def small_built(small_project):
+    from studio.project import load_project
+
+    return load_project(small_project).build()

@@ -1,0 +1,137 @@
+"""The action control model: PCA over primary key poses, example blending (METHOD §6, Eq. 5–8)."""
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from .assignment import ACTION_DOFS, Assignment, assign, com_shifts
+from .features import FeatureSpace, Pose
+from .pca import PCA, ModelError, fit_pca
+from .pose_model import com_of_features
+
+
+@dataclass(frozen=True, eq=False)
+class ActionExample:
+    """One example motion of an action, encoded in its own local frame.
+
+    features: (T, D) feature vectors of the trimmed frames; key: index of the primary key pose
+    in them; frame_time: seconds per frame; start/end: (3,) the body's ground position (the
+    pelvis projected) at the first and last frame, and turn: the heading change over it (rad).
+    """
+
+    features: np.ndarray
+    key: int
+    frame_time: float
+    start: np.ndarray
+    end: np.ndarray
+    turn: float
+
+    @property
+    def duration(self) -> float:
+        return (len(self.features) - 1) * self.frame_time
+
+
+def warp(t: np.ndarray | float, t_key: float, key: int, frames: int) -> np.ndarray:
+    """Piecewise-linear time normalisation: normalised t in [0, 1] -> fractional frame index,
+    with 0 -> 0, t_key -> key, 1 -> frames − 1 (METHOD §6 [ours])."""
+    t = np.clip(np.asarray(t, dtype=float), 0.0, 1.0)
+    before = t / t_key * key if t_key > 0 else np.zeros_like(t)
+    after = key + (t - t_key) / (1.0 - t_key) * (frames - 1 - key) if t_key < 1 else np.full_like(t, key)
+    return np.where(t <= t_key, before, after)
+
+
+def _sample(features: np.ndarray, index: np.ndarray) -> np.ndarray:
+    """Linear interpolation of (T, D) rows at fractional indices (...,) -> (..., D)."""
+    lo = np.clip(np.floor(index).astype(int), 0, len(features) - 1)
+    hi = np.minimum(lo + 1, len(features) - 1)
+    a = (index - lo)[..., None]
+    return (1 - a) * features[lo] + a * features[hi]
+
+
+@dataclass(frozen=True, eq=False)
+class ActionModel:
+    """φ (n',) in [-1, 1] shapes the key pose; t in [0, 1] is the action's normalised time.
+
+    `blend_matrix` is the pseudo-inverse of [W; 1ᵀ] ((n'+1) × m), computed once, so that
+    x = A⁺ [w; 1] are affine example weights (they sum to 1; METHOD §6 [ours])."""
+
+    name: str
+    features: FeatureSpace
+    examples: tuple[ActionExample, ...]
+    t_key: float
+    pca: PCA
+    blend_matrix: np.ndarray
+    shifts: np.ndarray
+    assignment: Assignment
+    no_return: float
+    moves_body: bool
+
+    @property
+    def n_phi(self) -> int:
+        return self.pca.k
+
+    @property
+    def example_weights(self) -> np.ndarray:
+        """(m, n') each example's key-pose PC weights w_i."""
+        keys = np.stack([e.features[e.key] for e in self.examples])
+        return self.pca.project(keys)
+
+    def phi_of_weights(self, w: np.ndarray) -> np.ndarray:
+        """The φ that Eq. 3 maps to weights w (its inverse)."""
+        w = np.asarray(w, dtype=float)
+        return np.where(w >= 0, w / np.where(self.pca.w_max > 0, self.pca.w_max, 1.0),
+                        -w / np.where(self.pca.w_min < 0, self.pca.w_min, -1.0))
+
+    def blend(self, phi: np.ndarray) -> np.ndarray:
+        """Eq. 6–8 (affine): φ (n',) -> example weights x (m,), x = A⁺ [w; 1]."""
+        w = self.pca.weights(np.asarray(phi, dtype=float)[: self.n_phi])
+        return self.blend_matrix @ np.append(w, 1.0)
+
+    def feature_at(self, phi: np.ndarray, t: float) -> np.ndarray:
+        """Eq. 5: f(t) = Σ_i x_i f_i(t), (D,)."""
+        x = self.blend(phi)
+        return sum(x_i * _sample(e.features, warp(t, self.t_key, e.key, len(e.features)))
+                   for x_i, e in zip(x, self.examples))
+
+    def pose_at(self, phi: np.ndarray, t: float, position=(0.0, 0.0, 0.0), yaw: float = 0.0) -> Pose:
+        return self.features.decode(self.feature_at(phi, t), position, yaw)
+
+    def key_pose(self, phi: np.ndarray, position=(0.0, 0.0, 0.0), yaw: float = 0.0) -> Pose:
+        """The shaped primary key pose (shown as the red stick figure)."""
+        return self.pose_at(phi, self.t_key, position, yaw)
+
+    def duration(self, phi: np.ndarray) -> float:
+        """Seconds the blended action lasts at its recorded speed."""
+        return float(np.dot(self.blend(phi), [e.duration for e in self.examples]))
+
+    def displacement(self, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+        """Blended (start (3,), end (3,), turn) of the body over the action, in its local frame."""
+        x = self.blend(phi)
+        start = sum(x_i * e.start for x_i, e in zip(x, self.examples))
+        end = sum(x_i * e.end for x_i, e in zip(x, self.examples))
+        return start, end, float(np.dot(x, [e.turn for e in self.examples]))
+
+
+def build_action_model(
+    name: str, features: FeatureSpace, examples: list[ActionExample], n_phi: int = 3,
+    no_return: float = 0.5, moves_body: bool = False, overrides: Mapping[str, int] | None = None,
+) -> ActionModel:
+    """PCA over the examples' key poses, Eq. 4 finger assignment, the affine blend matrix."""
+    if len(examples) < 2:
+        raise ModelError(f"action model {name!r}: needs at least 2 examples, has {len(examples)}")
+    for i, e in enumerate(examples):
+        if not 0 <= e.key < len(e.features) or len(e.features) < 2:
+            raise ModelError(f"action model {name!r}: example {i} has its key pose outside its frames")
+    t_key = float(np.mean([e.key / (len(e.features) - 1) for e in examples]))
+    t_key = min(max(t_key, 1e-3), 1 - 1e-3)
+    keys = np.stack([e.features[e.key] for e in examples])
+    pca = fit_pca(keys, n_phi, f"action model {name!r}")
+    weights = pca.project(keys)
+    augmented = np.vstack([weights.T, np.ones(len(examples))])
+    shifts = com_shifts(pca, com_of_features(features))
+    return ActionModel(
+        name, features, tuple(examples), t_key, pca, np.linalg.pinv(augmented), shifts,
+        assign(shifts, (), ACTION_DOFS, overrides), float(no_return), moves_body,
+    )

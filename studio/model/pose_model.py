@@ -1,0 +1,48 @@
+"""The pose control model: PCA over example standing poses, driven by θ (METHOD §4–5)."""
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from .assignment import POSE_AXES, POSE_FINGERS, Assignment, assign, com_shifts
+from .features import FeatureSpace, Pose
+from .mass import centre_of_mass
+from .pca import PCA, fit_pca
+
+
+@dataclass(frozen=True, eq=False)
+class PoseModel:
+    """θ (k,) in [-1, 1] -> pose. `shifts` (k, 3) is each component's ΔC (Eq. 4) in metres."""
+
+    features: FeatureSpace
+    pca: PCA
+    shifts: np.ndarray
+    assignment: Assignment
+
+    @property
+    def k(self) -> int:
+        return self.pca.k
+
+    def feature(self, theta: np.ndarray) -> np.ndarray:
+        """Eq. 3 then Eq. 2: (..., k) θ -> (..., D) feature vector."""
+        return self.pca.synthesize(self.pca.weights(theta))
+
+    def synthesize(self, theta: np.ndarray, position=(0.0, 0.0, 0.0), yaw: float = 0.0) -> Pose:
+        """The pose for θ (k,), placed at `position` (metres) facing `yaw` (radians)."""
+        return self.features.decode(self.feature(theta), position, yaw)
+
+
+def com_of_features(features: FeatureSpace):
+    """(N, D) feature vectors -> (N, 3) centres of mass of their decoded poses."""
+    return lambda f: centre_of_mass(features.decode(np.atleast_2d(f)).global_positions, features.character.roles)
+
+
+def build_pose_model(
+    features: FeatureSpace, examples: np.ndarray, k: int = 6, overrides: Mapping[str, int] | None = None
+) -> PoseModel:
+    """PCA (Eq. 1) over (N, D) example feature vectors, components assigned by Eq. 4."""
+    pca = fit_pca(examples, k, "pose model")
+    shifts = com_shifts(pca, com_of_features(features))
+    return PoseModel(features, pca, shifts, assign(shifts, POSE_AXES, POSE_FINGERS, overrides))

@@ -1,0 +1,185 @@
+"""Build a project's models: character, feature space, pose model, action models, selection space."""
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from studio.model.action_model import ActionExample, ActionModel, build_action_model
+from studio.model.character import Character, facing_yaw, local_frame
+from studio.model.features import FeatureSpace
+from studio.model.pca import ModelError
+from studio.model.pose_model import PoseModel, build_pose_model
+from studio.model.selection import SelectionSpace
+from studio.motion import bvh
+from studio.motion.motion import Motion
+from studio.motion.roles import RoleError, detect_roles
+from studio.motion.units import KNOWN_UNITS, estimate_scale
+from studio.runtime.controller import Controller, ControllerSettings
+
+REFERENCE_FRAMES = 4000  # at most this many frames fit the reference rotations
+
+
+@dataclass(frozen=True, eq=False)
+class BuiltProject:
+    """Everything a performance needs, built from one project."""
+
+    character: Character
+    features: FeatureSpace
+    pose: PoseModel
+    actions: tuple[ActionModel, ...]
+    selection: SelectionSpace
+    settings: ControllerSettings
+    pose_examples: np.ndarray  # (N, D) feature vectors of the example poses
+    round_trip_mm: dict[str, float]
+
+    def action(self, name: str) -> ActionModel:
+        return next(a for a in self.actions if a.name == name)
+
+    def controller(self) -> Controller:
+        return Controller(self.pose, list(self.actions), self.selection, self.settings)
+
+    def report(self) -> dict[str, Any]:
+        """Per model and component: explained variance, hand DOF, w_min, w_max, ΔC (m); round trip (mm)."""
+        def components(model):
+            return [{
+                "component": j,
+                "explained_variance": float(model.pca.explained[j]),
+                "hand_dof": model.assignment.dof_of(j),
+                "w_min": float(model.pca.w_min[j]),
+                "w_max": float(model.pca.w_max[j]),
+                "com_shift_m": float(np.linalg.norm(model.shifts[j])),
+            } for j in range(model.pca.k)]
+
+        return {
+            "character": {"joints": self.character.skeleton.num_joints,
+                          "metres_per_unit": self.character.metres_per_unit, "features": self.features.size},
+            "pose_model": {"examples": len(self.pose_examples),
+                           "components": components(self.pose), "dropped": self.pose.pca.dropped,
+                           "round_trip_max_mm": self.round_trip_mm["pose model"]},
+            "action_models": [{
+                "name": a.name, "examples": len(a.examples), "t_key": a.t_key, "no_return": a.no_return,
+                "moves_body": a.moves_body, "components": components(a), "dropped": a.pca.dropped,
+                "round_trip_max_mm": self.round_trip_mm[a.name],
+            } for a in self.actions],
+        }
+
+
+class _Motions:
+    """Each motion file loaded once, checked against the character's skeleton."""
+
+    def __init__(self, project):
+        self.project, self.loaded = project, {}
+
+    def __call__(self, clip_id: str) -> Motion:
+        if clip_id not in self.loaded:
+            path = self.project.motion_path(clip_id)
+            self.loaded[clip_id] = bvh.load(path)
+        return self.loaded[clip_id]
+
+
+def _character(project, motions: _Motions) -> Character:
+    spec = project.character
+    if spec.skeleton is not None:
+        skeleton = bvh.load(project.path(spec.skeleton)).skeleton
+    elif project.motions:
+        skeleton = motions(project.motions[0].id).skeleton
+    else:
+        raise ModelError("the project has no skeleton and no motions")
+    try:
+        roles = detect_roles(skeleton, spec.joint_roles or None)
+    except RoleError as error:
+        raise ModelError(f"character: {error}") from None
+    if isinstance(spec.scale, str):
+        scale = estimate_scale(skeleton, roles).metres_per_unit if spec.scale == "auto" else KNOWN_UNITS[spec.scale]
+    else:
+        scale = float(spec.scale)
+    return Character(skeleton, roles, scale)
+
+
+def _local(character: Character, motion: Motion, clip, frames: np.ndarray, start: int):
+    """The clip's frames in the local frame that starts at `start`: positions, world, local."""
+    orientation = None if clip.orientation == "auto" else float(clip.orientation)
+    frame = local_frame(character, motion, start, clip.base_foot, orientation)
+    positions, world, local = character.transforms(motion, frames)
+    return (*frame.to_local(positions, world), local)
+
+
+def build_project(project, progress: Callable[[float, str], None] | None = None) -> BuiltProject:
+    """Build every model of `project`; a model that cannot be built raises ModelError naming it."""
+    report = progress or (lambda fraction, message: None)
+    motions = _Motions(project)
+    report(0.0, "loading the character")
+    character = _character(project, motions)
+    for clip in project.motions:
+        motion = motions(clip.id)
+        if not motion.skeleton.same_layout(character.skeleton):
+            raise ModelError(f"motion {clip.id!r}: its skeleton differs from the character's")
+
+    pose_samples = []
+    for example in project.pose_model.examples:
+        clip = project.motion(example.motion)
+        pose_samples.append(_local(character, motions(clip.id), clip, np.array([example.frame]), example.frame))
+    action_samples = {}
+    for spec in project.action_models:
+        clips = [project.motion(i) for i in spec.examples]
+        action_samples[spec.name] = [
+            (clip, _local(character, motions(clip.id), clip, np.arange(*clip.trim), clip.trim[0])) for clip in clips
+        ]
+    if len(pose_samples) < 2:
+        raise ModelError(f"pose model: needs at least 2 example poses, has {len(pose_samples)}")
+
+    report(0.2, "fitting the feature space")
+    parts = pose_samples + [s for samples in action_samples.values() for _, s in samples]
+    positions, world, local = (np.concatenate(x) for x in zip(*parts))
+    step = max(1, len(positions) // REFERENCE_FRAMES)
+    features = FeatureSpace(character, positions[::step], world[::step], local[::step])
+
+    report(0.3, "building the pose model")
+    pose_positions, pose_world, pose_local = (np.concatenate(x) for x in zip(*pose_samples))
+    pose_features = features.encode(pose_positions, pose_world, pose_local)
+    pose = build_pose_model(features, pose_features, project.pose_model.k, project.pose_model.assignment)
+    round_trip = {"pose model": _round_trip_mm(features, pose_features, pose_positions)}
+
+    actions = []
+    for i, spec in enumerate(project.action_models):
+        report(0.4 + 0.6 * i / max(1, len(project.action_models)), f"building action model {spec.name!r}")
+        examples, errors = [], []
+        for clip, (p, w, lrot) in action_samples[spec.name]:
+            if clip.key_frame is None:
+                raise ModelError(f"action model {spec.name!r}: motion {clip.id!r} has no key-pose frame")
+            f = features.encode(p, w, lrot)
+            errors.append(_round_trip_mm(features, f, p))
+            examples.append(ActionExample(
+                f, clip.key_frame - clip.trim[0], motions(clip.id).frame_time,
+                _ground(p[0, features.pelvis]), _ground(p[-1, features.pelvis]),
+                _turn(facing_yaw(character, p[0]), facing_yaw(character, p[-1])),
+            ))
+        actions.append(build_action_model(
+            spec.name, features, examples, spec.components, spec.no_return, spec.moves_body, spec.assignment))
+        round_trip[spec.name] = max(errors)
+
+    radii = [None if spec.radius == "auto" else float(spec.radius) for spec in project.action_models]
+    selection = SelectionSpace(np.array([spec.position for spec in project.action_models], dtype=float).reshape(-1, 2),
+                               radii, project.performance.selection_basis)
+    perf = project.performance
+    settings = ControllerSettings(perf.execution_speed, perf.transition_in, perf.transition_out)
+    report(1.0, "built")
+    return BuiltProject(character, features, pose, tuple(actions), selection, settings, pose_features, round_trip)
+
+
+def _ground(p: np.ndarray) -> np.ndarray:
+    return np.array([p[0], 0.0, p[2]])
+
+
+def _turn(start: float, end: float) -> float:
+    return float(np.angle(np.exp(1j * (end - start))))
+
+
+def _round_trip_mm(features: FeatureSpace, f: np.ndarray, positions: np.ndarray) -> float:
+    """Max joint error in mm of decode(encode(frame)) over the frames (joints above the pelvis excluded)."""
+    body = [j for j in range(positions.shape[1]) if j not in features.ancestors]
+    decoded = features.decode(f).global_positions
+    return float(1000 * np.linalg.norm(decoded[:, body] - positions[:, body], axis=-1).max())

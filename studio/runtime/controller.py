@@ -1,0 +1,158 @@
+"""The performance controller: controls in, one pose out per step, deterministic (METHOD §6–7).
+
+Idle, the pose model follows θ. An action starts when the left hand's push t passes 0 (or on an
+`execute` trigger, which then plays it through); its normalised time τ moves toward the target
+t at a bounded rate, forward or back, and going back to 0 before the time of no return aborts it.
+Past the time of no return it plays to its end by itself. At its start the pose-control pose
+blends into the action over `transition_in` seconds, and at its end the action's last pose
+blends back out over `transition_out`; an action started during that blend-out blends in from
+it. When an action that moves the body ends, the character's coordinates advance by the example
+blend's displacement and turn, so the next pose starts where the last one ended. Selection is
+held while an action executes, so a model change waits for its end.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import Enum
+
+import numpy as np
+
+from studio.model.action_model import ActionModel
+from studio.model.character import yaw_matrix
+from studio.model.features import Pose
+from studio.model.pose_model import PoseModel
+from studio.model.selection import Selector, SelectionSpace
+
+from .controls import Controls
+
+
+class ActionState(str, Enum):
+    IDLE = "idle"
+    EXECUTING = "executing"
+    PAST_NO_RETURN = "past no-return"
+    TRANSITION = "transition"
+
+
+@dataclass(frozen=True)
+class ControllerSettings:
+    """execution_speed: multiple of an action's recorded speed that bounds how fast τ moves;
+    transition_in / transition_out: blend durations in seconds."""
+
+    execution_speed: float = 1.0
+    transition_in: float = 0.2
+    transition_out: float = 0.2
+
+
+@dataclass(frozen=True, eq=False)
+class CharacterPose:
+    """One step's output: the pose, its feature vector, and the controller's state."""
+
+    pose: Pose
+    feature: np.ndarray
+    state: ActionState
+    action: str | None
+    selected: str
+    t: float
+    blend: float
+    position: np.ndarray
+    yaw: float
+
+    @property
+    def global_positions(self) -> np.ndarray:
+        return self.pose.global_positions
+
+
+def _fit(values: np.ndarray, n: int) -> np.ndarray:
+    out = np.zeros(n)
+    out[: min(n, len(values))] = values[:n]
+    return out
+
+
+class Controller:
+    """`step(controls, dt) -> CharacterPose`; the same inputs always give the same poses."""
+
+    def __init__(self, pose: PoseModel, actions: list[ActionModel], selection: SelectionSpace,
+                 settings: ControllerSettings = ControllerSettings()):
+        if len(actions) != len(selection):
+            raise ValueError(f"{len(actions)} action models but {len(selection)} selection points")
+        self.pose_model, self.actions, self.selection, self.settings = pose, actions, selection, settings
+        self.reset()
+
+    def reset(self, position=(0.0, 0.0, 0.0), yaw: float = 0.0) -> None:
+        """Back to idle at `position` (metres) facing `yaw` (radians)."""
+        self.position, self.yaw = np.array(position, dtype=float), float(yaw)
+        self.selector = Selector(self.selection)
+        self.state, self.action, self.tau, self.autoplay = ActionState.IDLE, None, 0.0, False
+        self.blend, self.blend_at_end, self.elapsed = 0.0, 0.0, 0.0
+        self.source: np.ndarray | None = None
+        self.snapshot: np.ndarray | None = None
+        self.armed = True
+        self.output: np.ndarray | None = None
+
+    @property
+    def executing(self) -> bool:
+        return self.state in (ActionState.EXECUTING, ActionState.PAST_NO_RETURN)
+
+    def step(self, controls: Controls, dt: float) -> CharacterPose:
+        dt = max(float(dt), 0.0)
+        selected = self.selector.update(controls.s, self.executing)
+        base = self.pose_model.feature(_fit(controls.theta, self.pose_model.k))
+        trigger = (controls.t > 0 and self.armed) or controls.execute
+        self.armed = controls.t <= 0
+        if trigger and self.state in (ActionState.IDLE, ActionState.TRANSITION):
+            self._begin(self.actions[selected], controls.execute)
+        if self.executing:
+            f = self._advance(controls, dt, base)
+        elif self.state is ActionState.TRANSITION:
+            self.elapsed += dt
+            self.blend = max(0.0, self.blend_at_end * (1.0 - self.elapsed / max(self.settings.transition_out, 1e-9)))
+            f = (1 - self.blend) * base + self.blend * self.snapshot
+            if self.blend <= 0.0:
+                self.state, self.action = ActionState.IDLE, None
+        else:
+            f = base
+        self.output = f
+        pose = self.pose_model.features.decode(f, self.position, self.yaw)
+        return CharacterPose(pose, f, self.state, self.action.name if self.action else None,
+                             self.actions[selected].name, self.tau, self.blend, self.position.copy(), self.yaw)
+
+    def _begin(self, model: ActionModel, autoplay: bool) -> None:
+        self.source = None if self.state is ActionState.IDLE else self.output
+        self.state, self.action, self.tau, self.autoplay = ActionState.EXECUTING, model, 0.0, autoplay
+        self.elapsed, self.blend = 0.0, 0.0
+
+    def _advance(self, controls: Controls, dt: float, base: np.ndarray) -> np.ndarray:
+        model = self.action
+        phi = _fit(controls.phi, model.n_phi)
+        rate = self.settings.execution_speed / max(model.duration(phi), 1e-3)
+        past = self.state is ActionState.PAST_NO_RETURN
+        target = 1.0 if (past or self.autoplay) else float(np.clip(controls.t, 0.0, 1.0))
+        self.tau = float(np.clip(self.tau + np.clip(target - self.tau, -rate * dt, rate * dt), 0.0, 1.0))
+        if self.tau >= model.no_return:
+            self.state = ActionState.PAST_NO_RETURN
+        self.elapsed += dt
+        self.blend = min(1.0, self.elapsed / max(self.settings.transition_in, 1e-9))
+        action = model.feature_at(phi, self.tau)
+        source = base if self.source is None else self.source
+        f = (1 - self.blend) * source + self.blend * action
+        if self.tau >= 1.0:
+            if model.moves_body:
+                action = self._advance_coordinates(model, phi, action)
+                f = (1 - self.blend) * base + self.blend * action
+            self._end(action)
+        elif self.tau <= 0.0 and target <= 0.0:
+            self._end(action)
+        return f
+
+    def _end(self, last: np.ndarray) -> None:
+        self.state, self.snapshot, self.elapsed = ActionState.TRANSITION, last, 0.0
+        self.blend_at_end = self.blend
+
+    def _advance_coordinates(self, model: ActionModel, phi: np.ndarray, last: np.ndarray) -> np.ndarray:
+        """Move the character by the action's displacement and turn; return `last` re-expressed."""
+        start, end, turn = model.displacement(phi)
+        origin = end - yaw_matrix(turn) @ start
+        origin[1] = 0.0
+        self.position = self.position + yaw_matrix(self.yaw) @ origin
+        self.yaw += turn
+        return model.features.reframe(last, origin, turn)
