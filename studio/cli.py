@@ -14,12 +14,22 @@ def _gui(args: argparse.Namespace) -> int:
     return run(args.project)
 
 
+def _inspect(args: argparse.Namespace) -> int:
+    from studio.inspect import run
+
+    return run(args.file, as_json=args.json)
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="studio", description=__doc__)
     sub = parser.add_subparsers(dest="command")
     gui = sub.add_parser("gui", help="open the project editor (the default)")
     gui.add_argument("project", nargs="?", type=Path, default=DEMO_PROJECT)
     gui.set_defaults(func=_gui)
+    inspect = sub.add_parser("inspect", help="joints, frames, height in metres and joint roles of a BVH file")
+    inspect.add_argument("file", type=Path)
+    inspect.add_argument("--json", action="store_true", help="print JSON instead of text")
+    inspect.set_defaults(func=_inspect)
     return parser
 
 

@@ -47,11 +47,13 @@ _NAME_TOKENS = re.compile(r"[A-Z]+(?![a-z])|[A-Z]?[a-z]+|\d+")
 
 
 class RoleError(ValueError):
-    """Roles that could not be found (`missing`), or an override naming an unknown role or joint."""
+    """Roles that could not be found (`missing`; `found` holds role -> joint of those that were),
+    or an override naming an unknown role or joint."""
 
-    def __init__(self, message: str, missing: tuple[str, ...] = ()):
+    def __init__(self, message: str, missing: tuple[str, ...] = (), found: dict[str, int] | None = None):
         super().__init__(message)
         self.missing = missing
+        self.found = dict(found or {})
 
 
 @dataclass(frozen=True)
@@ -320,11 +322,12 @@ def detect_roles(skeleton: Skeleton, overrides: dict[str, str] | None = None,
     if missing:
         why = "".join(f"; {note}" for note in notes)
         raise RoleError(f"could not find the joint for role(s) {', '.join(missing)}{why}; "
-                        "name them with overrides (role=joint name)", missing)
+                        "name them with overrides (role=joint name)", missing, index)
     spine = _ancestors(skeleton.parents, index["neck"])
     if index["pelvis"] not in spine:
         raise RoleError(f"the pelvis {skeleton.names[index['pelvis']]!r} is not above the neck "
-                        f"{skeleton.names[index['neck']]!r}", ("pelvis", "neck"))
+                        f"{skeleton.names[index['neck']]!r}", ("pelvis", "neck"),
+                        {r: j for r, j in index.items() if r not in ("pelvis", "neck")})
     spine = tuple(reversed(spine[: spine.index(index["pelvis"])]))
     return JointRoles(dict(sorted(index.items(), key=lambda kv: ROLES.index(kv[0]))), spine,
                       tuple(int(p) for p in skeleton.parents))
