@@ -6,7 +6,7 @@ file calls its pelvis "Hips"), so roles come from the tree and its bone lengths:
 - pelvis: the first joint, from the root down, where two or more substantial branches leave (legs
   and spine); the spine is the branch with the most leaves, the legs the two longest others.
 - chest (the joint the neck leaves): the first joint up the spine where two or more substantial
-  branches leave; the shortest of them holds the head, the others are arms.
+  branches leave; one holds the head (below), the others are arms.
 - a limb (leg or arm) follows its chain down to the first joint that branches (fingers) or ends,
   drops trailing short bones (toes, finger ends: shorter than half the limb's longest bone), and
   takes the last two long bones: hip-knee-ankle, upper arm-forearm-hand. The joint before the upper
