@@ -300,13 +300,17 @@ def _channel_index(skeleton: Skeleton) -> tuple[list[int], list[int], list[int],
 
 
 def _split_channels(skeleton: Skeleton, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Rows (F, C) -> translations and euler angles (F, J, 3) by one column gather; channels
+    a joint lacks then get its offset, or a zero angle."""
     pos_cols, pos_at, rot_cols, rot_at = _channel_index(skeleton)
     frames, joints = rows.shape[0], skeleton.num_joints
-    translations = np.tile(skeleton.offsets.reshape(1, -1), (frames, 1))
-    translations[:, pos_at] = rows[:, pos_cols]
-    euler = np.zeros((frames, 3 * joints))
-    euler[:, rot_at] = rows[:, rot_cols]
-    return translations.reshape(frames, joints, 3), euler.reshape(frames, joints, 3)
+    index = np.zeros(6 * joints, dtype=int)
+    carried = np.concatenate([np.asarray(pos_at, dtype=int), 3 * joints + np.asarray(rot_at, dtype=int)])
+    index[carried] = pos_cols + rot_cols
+    block = np.take(rows, index, axis=1) if rows.shape[1] else np.zeros((frames, 6 * joints))
+    constant = np.setdiff1d(np.arange(6 * joints), carried)
+    block[:, constant] = np.append(skeleton.offsets.reshape(-1), np.zeros(3 * joints))[constant]
+    return block[:, : 3 * joints].reshape(frames, joints, 3), block[:, 3 * joints:].reshape(frames, joints, 3)
 
 
 def _join_channels(motion: Motion) -> np.ndarray:
