@@ -30,9 +30,9 @@ class Character:
     skeleton: str | None = checked(values.any_of(values.null, values.relative_path), default=None)
     """BVH file giving the skeleton, relative to the project folder; None until chosen."""
     scale: str | float = checked(values.scale, default="auto")
-    """"auto", a unit name of `values.UNITS`, or metres per file unit."""
-    joint_roles: dict[str, str] = checked(values.mapping(values.name), default_factory=dict)
-    """Role -> joint name, where the automatic role finder is overridden."""
+    """"auto" (estimated from the skeleton), a unit of `studio.motion.units.KNOWN_UNITS`, or metres per file unit."""
+    joint_roles: dict[str, str] = checked(values.joint_roles, default_factory=dict)
+    """Role (`studio.motion.roles.ROLES`) -> joint name, overriding the automatic role finder."""
 
 
 @dataclass

@@ -7,7 +7,6 @@ the new value, then `changed()`. Setting a value equal to the current one emits 
 """
 from __future__ import annotations
 
-import os
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field, replace
 from datetime import datetime, timezone
@@ -31,7 +30,7 @@ from .parts import (
     part,
     to_dict,
 )
-from .references import check_consistency, uses_of
+from .references import check_consistency, resolve, uses_of
 
 SETTINGS = ("filter_window_ms", "dead_zone", "execution_speed", "transition_in", "transition_out",
             "selection_basis", "calibration")
@@ -94,7 +93,7 @@ class Project:
 
     def path(self, relative: str) -> Path:
         """A path stored in the project, resolved against the project folder."""
-        return Path(os.path.normpath(self._folder() / relative))
+        return resolve(self._folder(), relative)
 
     def motion_path(self, motion_id: str) -> Path:
         return self.path(self.motion(motion_id).path)
@@ -158,14 +157,21 @@ class Project:
         new = check_field(MotionClip, "id", new, f"motions[{index}].id")
         if new == old:
             return
-        self._checked(lambda: self._rename_references(old, new), lambda: self._rename_references(new, old))
-        self._emit(self.motion_renamed, old, new)
+        pose_examples, action_examples = self.pose_model.examples, [m.examples for m in self.action_models]
 
-    def _rename_references(self, old: str, new: str) -> None:
-        self.motion(old).id = new
-        self.pose_model.examples = [replace(e, motion=new) if e.motion == old else e for e in self.pose_model.examples]
-        for model in self.action_models:
-            model.examples = tuple(new if m == old else m for m in model.examples)
+        def rename() -> None:
+            clip.id = new
+            self.pose_model.examples = [replace(e, motion=new) if e.motion == old else e for e in pose_examples]
+            for model in self.action_models:
+                model.examples = tuple(new if m == old else m for m in model.examples)
+
+        def revert() -> None:
+            clip.id, self.pose_model.examples = old, pose_examples
+            for model, examples in zip(self.action_models, action_examples):
+                model.examples = examples
+
+        self._checked(rename, revert)
+        self._emit(self.motion_renamed, old, new)
 
     def set_motion_path(self, motion_id: str, path: str) -> None:
         self._set_motion(motion_id, "path", path, self.motion_path_changed)

@@ -1,6 +1,7 @@
 """Checks across fields: unique ids, references between parts, marks inside trims, files on disk."""
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -52,13 +53,19 @@ def uses_of(project: Project, motion_id: str) -> list[str]:
     return uses
 
 
+def resolve(folder: Path, relative: str) -> Path:
+    """A stored relative path made absolute: joined to the project folder, '..' removed lexically
+    (so it works for a folder not created yet)."""
+    return Path(os.path.normpath(folder / relative))
+
+
 def check_files(project: Project, folder: Path) -> None:
     """Raise `ProjectError` where the skeleton or a motion file is missing under ``folder``."""
     paths = [("character.skeleton", project.character.skeleton)]
     paths += [(f"motions[{i}].path", clip.path) for i, clip in enumerate(project.motions)]
     for at, path in paths:
-        if path is not None and not (folder / path).is_file():
-            raise ProjectError(f"file not found: {folder / path}", field=at)
+        if path is not None and not resolve(folder, path).is_file():
+            raise ProjectError(f"file not found: {resolve(folder, path)}", field=at)
 
 
 def _unique(items: list, key: str, at: str) -> dict:

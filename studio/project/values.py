@@ -14,6 +14,9 @@ from datetime import datetime
 from pathlib import PurePosixPath, PureWindowsPath
 from typing import Any, NoReturn
 
+from studio.motion.roles import ROLES
+from studio.motion.units import KNOWN_UNITS
+
 from .errors import ProjectError
 
 Checker = Callable[[Any, str], Any]
@@ -22,8 +25,6 @@ POSE_DOFS = ("right_x", "right_y", "right_z", "right_index", "right_middle", "ri
 """Hand DOFs that drive pose-control components (METHOD.md §2, §5)."""
 ACTION_DOFS = ("left_index", "left_middle", "left_ring")
 """Hand DOFs that drive the key-pose components of the current action model."""
-UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001, "in": 0.0254, "ft": 0.3048}
-"""Length-unit names a character's scale may name, in metres per unit."""
 SELECTION_BASES = ("gaussian", "inverse_quadratic", "linear")
 """Radial basis functions B of the selection space (METHOD.md §7, Eq. 9)."""
 
@@ -108,7 +109,8 @@ def choice(*options: str) -> Scalar:
             raise ValueError
         return value
 
-    return Scalar("one of " + ", ".join(json.dumps(o) for o in options), convert)
+    names = ", ".join(json.dumps(o) for o in options)
+    return Scalar(names if len(options) == 1 else f"one of {names}", convert)
 
 
 def any_of(*checkers: Scalar) -> Scalar:
@@ -187,7 +189,7 @@ iso_time = Scalar("an ISO 8601 date and time", _iso_time)
 frame = integer(0)
 trim = Scalar("[start, stop) frames with 0 <= start < stop", _trim)
 position = Scalar("[x, y] with x and y in [-1, 1]", _position)
-scale = any_of(choice("auto", *UNITS), number(0, low_open=True))
+scale = any_of(choice("auto", *KNOWN_UNITS), number(0, low_open=True))
 orientation = any_of(choice("auto"), number(-180, 180))
 radius = any_of(choice("auto"), number(0, low_open=True))
 
@@ -238,6 +240,7 @@ def json_value(value: Any, at: str) -> Any:
 
 
 json_object = mapping(json_value)
+joint_roles = mapping(name, ROLES)
 
 
 def take(value: Any, at: str) -> dict[str, Any]:
