@@ -5,16 +5,24 @@ import sys
 from pathlib import Path
 
 from PySide6.QtCore import QCoreApplication, Qt
-from PySide6.QtWidgets import QApplication, QLabel, QMainWindow
+from PySide6.QtWidgets import QApplication
+
+
+def application() -> QApplication:
+    """The one QApplication, created with GL contexts shared (pyqtgraph keeps shaders per class)."""
+    QCoreApplication.setAttribute(Qt.ApplicationAttribute.AA_ShareOpenGLContexts)
+    app = QApplication.instance() or QApplication(sys.argv)
+    app.setApplicationName("studio")
+    app.setOrganizationName("studio")
+    return app
 
 
 def run(project: Path) -> int:
     """Start the GUI on `project` and return the exit code."""
-    QCoreApplication.setAttribute(Qt.ApplicationAttribute.AA_ShareOpenGLContexts)
-    app = QApplication.instance() or QApplication(sys.argv)
-    window = QMainWindow()
-    window.setWindowTitle(f"studio — {Path(project).name}")
-    window.setCentralWidget(QLabel(f"Project: {project}"))
-    window.resize(1280, 800)
+    app = application()
+    from .main_window import MainWindow
+
+    window = MainWindow()
+    window.open_project(Path(project))
     window.show()
     return app.exec()
