@@ -50,7 +50,7 @@ EDITS = [
     ("set_selection_radius", ("walk", 0.3), "selection_radius_changed", ("walk", 0.3)),
     ("set_components", ("kick", 5), "components_changed", ("kick", 5)),
     ("set_setting", ("dead_zone", 0.15), "setting_changed", ("dead_zone", 0.15)),
-    ("set_setting", ("selection_basis", "linear"), "setting_changed", ("selection_basis", "linear")),
+    ("set_setting", ("selection_basis", "wendland"), "setting_changed", ("selection_basis", "wendland")),
     ("set_setting", ("calibration", {"right": {"origin": [1, 2, 3]}}), "setting_changed",
      ("calibration", {"right": {"origin": [1, 2, 3]}})),
     ("add_take", (TAKE,), "take_added", (1, {**TAKE, "notes": ""})),

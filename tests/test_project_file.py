@@ -140,7 +140,7 @@ BAD_FIELDS = [
     ("performance.execution_speed", 0, "expected a number > 0, found 0"),
     ("performance.filter_window_ms", float("nan"), "expected a number >= 0, found NaN"),
     ("performance.selection_basis", "cubic",
-     'expected one of "gaussian", "inverse_quadratic", "linear", found "cubic"'),
+     'expected one of "gaussian", "inverse_multiquadric", "wendland", found "cubic"'),
     ("performance.calibration", [], "expected an object, found []"),
     ("performance.takes[0].created", "yesterday", 'expected an ISO 8601 date and time, found "yesterday"'),
     ("performance.takes[0].file", DELETE, "missing (required)"),

@@ -14,6 +14,7 @@ from datetime import datetime
 from pathlib import PurePosixPath, PureWindowsPath
 from typing import Any, NoReturn
 
+from studio.model.selection import BASES
 from studio.motion.roles import ROLES
 from studio.motion.units import KNOWN_UNITS
 
@@ -25,8 +26,8 @@ POSE_DOFS = ("right_x", "right_y", "right_z", "right_index", "right_middle", "ri
 """Hand DOFs that drive pose-control components (METHOD.md §2, §5)."""
 ACTION_DOFS = ("left_index", "left_middle", "left_ring")
 """Hand DOFs that drive the key-pose components of the current action model."""
-SELECTION_BASES = ("gaussian", "inverse_quadratic", "linear")
-"""Radial basis functions B of the selection space (METHOD.md §7, Eq. 9)."""
+SELECTION_BASES = tuple(BASES)
+"""Names of the radial basis functions B of the selection space (METHOD.md §7, Eq. 9)."""
 
 
 def sub(at: str, key: str) -> str:
