@@ -18,8 +18,9 @@ def atomic_write(path: Path, binary: bool = False) -> Iterator[IO]:
     """
     path = Path(path)
     temp = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp")
+    text = {} if binary else {"encoding": "utf-8", "newline": "\n"}
     try:
-        with open(temp, "xb" if binary else "x", **({} if binary else {"encoding": "utf-8", "newline": "\n"})) as file:
+        with open(temp, "xb" if binary else "x", **text) as file:
             yield file
             file.flush()
             os.fsync(file.fileno())

@@ -114,6 +114,7 @@ class Project:
         return to_dict(self)
 
     def build(self):
+        """The built models (build.py); raises where a model cannot be built."""
         from .build import build_project
 
         return build_project(self)

@@ -1,7 +1,7 @@
 """Checkers for the values of project fields.
 
 A checker is called as ``check(value, at)``, where ``at`` is the field path (``motions[3].trim``); it
-returns the value in its stored form (tuples for pairs, floats for numbers) or raises `ProjectError`
+returns the value in its stored form (tuples for pairs, plain ints and floats) or raises `ProjectError`
 naming ``at``. The same checkers read the file and guard every edit, so both refuse the same values.
 """
 from __future__ import annotations
