@@ -20,6 +20,18 @@ def _inspect(args: argparse.Namespace) -> int:
     return run(args.file, as_json=args.json)
 
 
+def _build(args: argparse.Namespace) -> int:
+    from studio.batch import build
+
+    return build(args.project, as_json=args.json)
+
+
+def _perform(args: argparse.Namespace) -> int:
+    from studio.batch import perform
+
+    return perform(args.project, args.input, args.output, args.report)
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="studio", description=__doc__)
     sub = parser.add_subparsers(dest="command")
@@ -30,6 +42,17 @@ def _parser() -> argparse.ArgumentParser:
     inspect.add_argument("file", type=Path)
     inspect.add_argument("--json", action="store_true", help="print JSON instead of text")
     inspect.set_defaults(func=_inspect)
+    build = sub.add_parser("build", help="build every model of a project and report on it")
+    build.add_argument("project", type=Path)
+    build.add_argument("--json", action="store_true", help="print JSON instead of text")
+    build.set_defaults(func=_build)
+    perform = sub.add_parser("perform", help="re-perform a recorded hand stream or a controls file")
+    perform.add_argument("project", type=Path)
+    perform.add_argument("--input", type=Path, required=True, help="Leap recording (.json, .json.lz, .jsonl) "
+                         "or a controls file (JSON Lines with dt, theta, phi, t, s, execute)")
+    perform.add_argument("--output", type=Path, help="write the take as BVH on the character's skeleton")
+    perform.add_argument("--report", action="store_true", help="print per-action counts and the path length")
+    perform.set_defaults(func=_perform)
     return parser
 
 

@@ -17,7 +17,10 @@ from studio.motion import bvh
 from studio.motion.motion import Motion
 from studio.motion.roles import RoleError, detect_roles
 from studio.motion.units import KNOWN_UNITS, estimate_scale
+from studio.runtime.calibration import Calibration
 from studio.runtime.controller import Controller, ControllerSettings
+from studio.runtime.performer import HandDriver
+from studio.runtime.pipeline import InputSettings
 
 REFERENCE_FRAMES = 4000  # at most this many frames fit the reference rotations
 
@@ -32,6 +35,8 @@ class BuiltProject:
     actions: tuple[ActionModel, ...]
     selection: SelectionSpace
     settings: ControllerSettings
+    input_settings: InputSettings
+    calibration: Calibration
     pose_examples: np.ndarray  # (N, D) feature vectors of the example poses
     round_trip_mm: dict[str, float]
 
@@ -40,6 +45,10 @@ class BuiltProject:
 
     def controller(self) -> Controller:
         return Controller(self.pose, list(self.actions), self.selection, self.settings)
+
+    def hand_driver(self, controller: Controller) -> HandDriver:
+        """Device samples -> controls for `controller`, with the project's calibration and filter."""
+        return HandDriver(controller, self.calibration, self.input_settings)
 
     def report(self) -> dict[str, Any]:
         """Per model and component: explained variance, hand DOF, w_min, w_max, ΔC (m); round trip (mm)."""
@@ -166,8 +175,11 @@ def build_project(project, progress: Callable[[float, str], None] | None = None)
                                radii, project.performance.selection_basis)
     perf = project.performance
     settings = ControllerSettings(perf.execution_speed, perf.transition_in, perf.transition_out)
+    input_settings = InputSettings(filter_window_ms=perf.filter_window_ms, finger_dead_zone=perf.dead_zone)
+    calibration = Calibration.from_dict(perf.calibration)
     report(1.0, "built")
-    return BuiltProject(character, features, pose, tuple(actions), selection, settings, pose_features, round_trip)
+    return BuiltProject(character, features, pose, tuple(actions), selection, settings, input_settings,
+                        calibration, pose_features, round_trip)
 
 
 def _ground(p: np.ndarray) -> np.ndarray:

@@ -1,0 +1,78 @@
+"""Headless sub-commands: `studio build PROJECT` and `studio perform PROJECT --input STREAM`."""
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from studio.motion import bvh
+from studio.project import load_project
+from studio.runtime.controls import read_controls_jsonl
+from studio.runtime.leap import read_recording
+from studio.runtime.performer import perform_controls, perform_hands
+
+
+def _load_built(project: Path):
+    built = load_project(project).build()
+    return built
+
+
+def build(project: Path, as_json: bool = False) -> int:
+    """Build every model and print the report; exit 1 with the reason when one cannot be built."""
+    try:
+        report = _load_built(project).report()
+    except (ValueError, OSError) as error:
+        print(f"studio build: {error}", file=sys.stderr)
+        return 1
+    if as_json:
+        print(json.dumps(report, indent=2))
+        return 0
+    print(f"character: {report['character']['joints']} joints, {report['character']['metres_per_unit']} m per unit, "
+          f"{report['character']['features']} features")
+    models = [("pose model", report["pose_model"])] + [(a["name"], a) for a in report["action_models"]]
+    for name, model in models:
+        print(f"\n{name}: {model['examples']} examples, round trip max {model['round_trip_max_mm']:.4f} mm"
+              + (f", {model['dropped']} component(s) without variance dropped" if model["dropped"] else ""))
+        print(f"  {'pc':>3} {'var %':>7} {'hand DOF':<13} {'w_min':>8} {'w_max':>8} {'|dC| m':>7}")
+        for c in model["components"]:
+            print(f"  {c['component']:>3} {100 * c['explained_variance']:>7.2f} {c['hand_dof'] or '-':<13} "
+                  f"{c['w_min']:>8.3f} {c['w_max']:>8.3f} {c['com_shift_m']:>7.3f}")
+    return 0
+
+
+def _is_controls_file(path: Path) -> bool:
+    if path.suffix != ".jsonl":
+        return False
+    with path.open(encoding="utf-8") as f:
+        for line in f:
+            if line.strip():
+                try:
+                    return "dt" in json.loads(line)
+                except ValueError:
+                    return False
+    return False
+
+
+def perform(project: Path, stream: Path, output: Path | None, report: bool) -> int:
+    """Re-perform a recorded hand stream or a controls file; optionally write the take as BVH."""
+    try:
+        built = _load_built(project)
+        controller = built.controller()
+        if _is_controls_file(stream):
+            take = perform_controls(controller, read_controls_jsonl(stream, built.pose.k,
+                                                                    max(a.n_phi for a in built.actions)))
+            stats = None
+        else:
+            frames, stats = read_recording(stream)
+            take = perform_hands(controller, frames, built.hand_driver(controller))
+        if output is not None:
+            bvh.save(take.to_motion(built.character), output)
+    except (ValueError, OSError) as error:
+        print(f"studio perform: {error}", file=sys.stderr)
+        return 1
+    if report:
+        result = take.report()
+        if stats is not None:
+            result["input"] = {k: v for k, v in vars(stats).items()}
+        print(json.dumps(result, indent=2))
+    return 0
