@@ -18,7 +18,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from .character import Character, yaw_matrix
-from .legs import _cross, _unit, aim_rotation, solve_knee, swivel_angle
+from .legs import _cross, _unit, aim_rotation, bone_frame, solve_knee, swivel_angle
 
 EULER = "YZX"
 SIDES = ("l", "r")
@@ -76,6 +76,16 @@ class FeatureSpace:
         offsets = character.rest_translations
         self.bone = {s: (np.linalg.norm(offsets[self.legs[s][1]]), np.linalg.norm(offsets[self.legs[s][2]]))
                      for s in SIDES}
+        # both legs side by side, for one batched IK solve
+        self.hips, self.knees, self.ankles = (np.array([self.legs[s][i] for s in SIDES]) for i in range(3))
+        self.hip_parents = skeleton.parents[self.hips]
+        self.lengths = np.array([self.bone[s] for s in SIDES])  # (2, 2) thigh, shin
+        self.leg_frames = [bone_frame(offsets[joints], np.array([self.knee_forward[s][i] for s in SIDES]))[0]
+                           for i, joints in enumerate((self.knees, self.ankles))]
+        self.ref_ankles = np.stack([self.ref_ankle[s] for s in SIDES])
+        below = [j for j in self.generic if set(self._path(-1, j)) & set(self.ankles.tolist())]
+        self.above_legs = [j for j in self.generic if j not in below]
+        self.below_legs = below
         n = 3 * len(self.joints)
         self.layout = {"pelvis_position": slice(0, 3), "pelvis_rotation": slice(3, 6)}
         for i, s in enumerate(SIDES):
@@ -149,9 +159,12 @@ class FeatureSpace:
         n, skeleton = f.shape[0], self.character.skeleton
         offsets = self.character.rest_translations
         parents = skeleton.parents
-        deltas = _from_euler(np.stack([f[:, 3:6], f[:, 9:12], f[:, 15:18]], axis=1))
+        rotations = _from_euler(np.concatenate(
+            [f[:, 3:6, None], f[:, 9:12, None], f[:, 15:18, None], f[:, 20:].reshape(n, -1, 3).swapaxes(1, 2)],
+            axis=2).swapaxes(1, 2))
+        deltas = rotations[:, :3]
         local = np.broadcast_to(self.rest_local, (n,) + self.rest_local.shape).copy()
-        local[:, self.joints] = self.rest_local[self.joints] @ _from_euler(f[:, 20:].reshape(n, -1, 3))
+        local[:, self.joints] = self.rest_local[self.joints] @ rotations[:, 3:]
         positions = np.zeros((n, skeleton.num_joints, 3))
         world = np.zeros((n, skeleton.num_joints, 3, 3))
 
@@ -165,37 +178,46 @@ class FeatureSpace:
         world[:, self.pelvis] = pelvis_rot
         parent = parents[self.pelvis]
         local[:, self.pelvis] = pelvis_rot if parent < 0 else world[:, parent].swapaxes(-1, -2) @ pelvis_rot
-        down, forward = deltas[:, 0] @ DOWN, deltas[:, 0] @ FORWARD
 
-        hips = {self.legs[s][0]: s for s in SIDES}
-        for j in range(skeleton.num_joints):
-            p = parents[j]
-            if j in self.generic:
-                world[:, j] = world[:, p] @ local[:, j]
-                positions[:, j] = positions[:, p] + world[:, p] @ offsets[j]
-            elif j in hips:
-                self._solve_leg(hips[j], f, deltas, down, forward, positions, world, local)
+        self._chain(self.above_legs, positions, world, local)
+        self._solve_legs(f, deltas, positions, world, local)
+        self._chain(self.below_legs, positions, world, local)
         world, positions = self._place(world, positions, position, yaw)
         pose = Pose(positions, world, local)
         return pose[0] if single else pose
 
-    def _solve_leg(self, side, f, deltas, down, forward, positions, world, local) -> None:
-        i = SIDES.index(side)
-        hip, knee, ankle = self.legs[side]
-        parent = self.character.skeleton.parents[hip]
+    def _chain(self, joints, positions, world, local) -> None:
+        """Forward kinematics of `joints` (file order) from their parents' world transforms."""
+        parents, offsets = self.character.skeleton.parents, self.character.rest_translations
+        for j in joints:
+            p = parents[j]
+            world[:, j] = world[:, p] @ local[:, j]
+            positions[:, j] = positions[:, p] + world[:, p] @ offsets[j]
+
+    def _solve_legs(self, f, deltas, positions, world, local) -> None:
+        """Both legs by one batched two-bone IK: hips from their parents, knees by the swivel,
+        ankles at the (clamped) foot targets with the feet's orientations."""
+        n = f.shape[0]
         offsets = self.character.rest_translations
-        positions[:, hip] = positions[:, parent] + world[:, parent] @ offsets[hip]
-        knee_pos, ankle_pos, bend = solve_knee(positions[:, hip], f[:, 6 + 6 * i: 9 + 6 * i], f[:, 18 + i],
-                                               *self.bone[side], down, forward)
-        thigh_fwd, shin_fwd = self.knee_forward[side]
-        rest_thigh = world[:, parent] @ self.rest_local[hip]
-        world[:, hip] = aim_rotation(rest_thigh, _unit(offsets[knee]), thigh_fwd, knee_pos - positions[:, hip], bend)
-        rest_shin = world[:, hip] @ self.rest_local[knee]
-        world[:, knee] = aim_rotation(rest_shin, _unit(offsets[ankle]), shin_fwd, ankle_pos - knee_pos, bend)
-        world[:, ankle] = deltas[:, 1 + i] @ self.ref_ankle[side]
-        positions[:, knee] = positions[:, hip] + world[:, hip] @ offsets[knee]
-        positions[:, ankle] = positions[:, knee] + world[:, knee] @ offsets[ankle]
-        for child, par in ((hip, parent), (knee, hip), (ankle, knee)):
+        hips, knees, ankles, parents = self.hips, self.knees, self.ankles, self.hip_parents
+        positions[:, hips] = positions[:, parents] + np.einsum("nkab,kb->nka", world[:, parents], offsets[hips])
+        down = np.repeat(deltas[:, 0] @ DOWN, 2, axis=0)
+        forward = np.repeat(deltas[:, 0] @ FORWARD, 2, axis=0)
+        hip = positions[:, hips].reshape(-1, 3)
+        targets = np.stack([f[:, 6:9], f[:, 12:15]], axis=1).reshape(-1, 3)
+        thigh, shin = np.tile(self.lengths[:, 0], n), np.tile(self.lengths[:, 1], n)
+        knee, ankle, bend = solve_knee(hip, targets, f[:, 18:20].reshape(-1), thigh, shin, down, forward)
+        rest_thigh = (world[:, parents] @ self.rest_local[hips]).reshape(-1, 3, 3)
+        thigh_frame, shin_frame = (np.tile(frame, (n, 1, 1)) for frame in self.leg_frames)
+        thigh_rot = aim_rotation(rest_thigh, thigh_frame, knee - hip, bend)
+        rest_shin = thigh_rot @ np.tile(self.rest_local[knees], (n, 1, 1))
+        shin_rot = aim_rotation(rest_shin, shin_frame, ankle - knee, bend)
+        world[:, hips] = thigh_rot.reshape(n, 2, 3, 3)
+        world[:, knees] = shin_rot.reshape(n, 2, 3, 3)
+        world[:, ankles] = deltas[:, 1:3] @ self.ref_ankles
+        positions[:, knees] = positions[:, hips] + np.einsum("nkab,kb->nka", world[:, hips], offsets[knees])
+        positions[:, ankles] = positions[:, knees] + np.einsum("nkab,kb->nka", world[:, knees], offsets[ankles])
+        for child, par in ((hips, parents), (knees, hips), (ankles, knees)):
             local[:, child] = world[:, par].swapaxes(-1, -2) @ world[:, child]
 
     @staticmethod

@@ -61,11 +61,12 @@ def swivel_angle(
 
 
 def solve_knee(
-    hip: np.ndarray, ankle_target: np.ndarray, swivel: np.ndarray, thigh: float, shin: float,
+    hip: np.ndarray, ankle_target: np.ndarray, swivel: np.ndarray, thigh, shin,
     pelvis_down: np.ndarray, pelvis_forward: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Two-bone IK: knee and reached ankle positions (N, 3) for hip -> knee -> ankle, and the
-    unit direction (N, 3) ⟂ the hip–ankle axis toward which the knee bends.
+    unit direction (N, 3) ⟂ the hip–ankle axis toward which the knee bends. thigh, shin: bone
+    lengths, scalars or (N,).
 
     The knee lies in the plane through the hip–ankle axis turned by `swivel` (N,) from the
     reference. Unreachable targets are clamped: the hip–ankle distance is limited to
@@ -75,7 +76,7 @@ def solve_knee(
     delta = ankle_target - hip
     dist = np.linalg.norm(delta, axis=-1)
     axis = delta / np.maximum(dist, 1e-12)[:, None]
-    dist = np.clip(dist, abs(thigh - shin), thigh + shin)
+    dist = np.clip(dist, np.abs(thigh - shin), thigh + shin)
     along = (thigh**2 - shin**2 + dist**2) / (2.0 * np.maximum(dist, 1e-12))
     radial = np.sqrt(np.maximum(thigh**2 - along**2, 0.0))
     ref = swivel_reference(axis, pelvis_down, pelvis_forward)
@@ -84,24 +85,22 @@ def solve_knee(
     return knee, hip + dist[:, None] * axis, bend
 
 
+def bone_frame(bone: np.ndarray, forward: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(..., 3, 3) orthonormal frames with columns (bone, forward ⟂ bone, bone × forward), and
+    (...,) the length of forward's part ⟂ the bone (0: no twist information)."""
+    b = _unit(bone)
+    f = _perpendicular(forward, b)
+    norm = np.linalg.norm(f, axis=-1, keepdims=True)
+    f = f / np.maximum(norm, 1e-300)
+    return np.stack([b, f, _cross(b, f)], axis=-1), norm[..., 0]
+
+
 def aim_rotation(
-    current: np.ndarray, bone_local: np.ndarray, forward_local: np.ndarray,
-    bone_target: np.ndarray, forward_target: np.ndarray,
+    current: np.ndarray, local_frame: np.ndarray, bone_target: np.ndarray, forward_target: np.ndarray,
 ) -> np.ndarray:
-    """(N, 3, 3) world rotations whose local bone axis points at bone_target (N, 3) and whose
-    local forward axis lies toward forward_target (N, 3), projected ⟂ the bone.
-
-    bone_local, forward_local: (3,) directions in the joint's own frame; `current` (N, 3, 3)
-    is returned where the forward target is parallel to the bone (no twist information).
-    """
-    def frame(bone, forward):
-        b = _unit(bone)
-        f = _perpendicular(forward, b)
-        norm = np.linalg.norm(f, axis=-1, keepdims=True)
-        f = f / np.maximum(norm, 1e-300)
-        return np.stack([b, f, _cross(b, f)], axis=-1), norm[..., 0]
-
-    local, _ = frame(bone_local[None], forward_local[None])
-    world, norm = frame(bone_target, forward_target)
-    rotations = world @ np.swapaxes(local, -1, -2)
+    """(N, 3, 3) world rotations taking a joint's own `local_frame` (N or 1, 3, 3; from
+    `bone_frame` of its bone and forward axes) onto the frame of bone_target / forward_target (N, 3).
+    `current` (N, 3, 3) is kept where the forward target is parallel to the bone."""
+    world, norm = bone_frame(bone_target, forward_target)
+    rotations = world @ np.swapaxes(local_frame, -1, -2)
     return np.where((norm > 1e-9)[:, None, None], rotations, current)

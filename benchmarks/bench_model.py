@@ -1,0 +1,107 @@
+"""Per-call cost of pose synthesis and of one full performance step, against named references.
+
+    .venv/bin/python benchmarks/bench_model.py [--project PROJECT] [--calls 3000] [--steps 20000]
+
+- synthesize: θ -> Eq. 3 -> Eq. 2 -> feature vector -> two-bone leg IK -> FK (studio's
+  PoseModel.synthesize), median and p99 per call; target median <= 0.5 ms, p99 <= 1 ms. The peer is
+  fairmotion's forward kinematics of one pose of the same skeleton (`Pose.to_matrix(local=False)`,
+  FK only: no PCA, no IK), printed with the ratio.
+- step: one device sample -> calibration, moving average, dead zone -> θ, φ, t, s -> controller ->
+  feature vector -> IK -> FK, median and p99; target median <= 1 ms, p99 <= 3 ms, against the
+  8.3 ms a 120 Hz device frame leaves; "flat in take length": the median of the last 1,000 steps
+  of a --steps long take is compared with the first 1,000.
+Exits 1 when a target fails. Not part of the test suite.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+DATA = REPO.parent / "shared" / "data"
+sys.path.insert(0, str(REPO))
+
+from studio.project import load_project  # noqa: E402
+from studio.runtime.leap import read_recording  # noqa: E402
+
+TARGETS = {"synth_median": 0.5, "synth_p99": 1.0, "step_median": 1.0, "step_p99": 3.0, "flat": 1.25}
+
+
+def _timed(calls) -> np.ndarray:
+    times = []
+    for call in calls:
+        start = time.perf_counter()
+        call()
+        times.append(time.perf_counter() - start)
+    return np.array(times) * 1000.0
+
+
+def _fairmotion_fk(calls: int):
+    try:
+        from fairmotion.data import bvh as fairmotion_bvh
+    except ImportError:
+        return None
+    pose = fairmotion_bvh.load(str(DATA / "bandai/pose/dataset-1_bow_normal_001.bvh")).poses[0]
+    return _timed([lambda: pose.to_matrix(local=False)] * calls)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--project", type=Path, default=REPO / "projects" / "demo")
+    parser.add_argument("--calls", type=int, default=3000)
+    parser.add_argument("--steps", type=int, default=20000)
+    args = parser.parse_args()
+    built = load_project(args.project).build()
+    rng = np.random.default_rng(0)
+    thetas = rng.uniform(-1, 1, (args.calls, built.pose.k))
+    for theta in thetas[:200]:  # warm up
+        built.pose.synthesize(theta)
+    synth = _timed([lambda th=th: built.pose.synthesize(th) for th in thetas])
+    peer = _fairmotion_fk(args.calls)
+
+    frames, _ = read_recording(DATA / "hands/leapjs-playback/three-claps.json")
+    span = frames[-1].timestamp - frames[0].timestamp + 0.01
+    controller = built.controller()
+    driver = built.hand_driver(controller)
+
+    def step(i: int):
+        frame = frames[i % len(frames)]
+        sample = type(frame)(frame.timestamp + (i // len(frames)) * span, frame.left, frame.right)
+        driver.feed(sample)
+        controller.step(driver.controls(), 1 / 110)
+
+    steps = _timed([lambda i=i: step(i) for i in range(args.steps)])
+
+    def row(name, ms):
+        print(f"{name:<34} median {np.median(ms):7.3f} ms   p99 {np.percentile(ms, 99):7.3f} ms")
+
+    print(f"project {args.project} ({built.character.skeleton.num_joints} joints, {built.features.size} features)")
+    row(f"studio synthesize (x{args.calls})", synth)
+    if peer is not None:
+        row(f"fairmotion FK of one pose (x{args.calls})", peer)
+        print(f"  studio synthesize / fairmotion FK: {np.median(synth) / np.median(peer):.2f}x "
+              "(studio also does Eq. 2-3 and the leg IK)")
+    else:
+        print("  fairmotion not installed (pip install --no-deps fairmotion): no peer row")
+    row(f"studio full step (x{args.steps})", steps)
+    first, last = np.median(steps[:1000]), np.median(steps[-1000:])
+    print(f"  step budget of a 120 Hz device frame: 8.33 ms, studio uses {np.median(steps) / 8.333:.1%}")
+    print(f"  flat in take length: last 1000 / first 1000 steps = {last / first:.2f}x")
+    checks = [
+        ("synthesize median <= 0.5 ms", np.median(synth) <= TARGETS["synth_median"]),
+        ("synthesize p99 <= 1 ms", np.percentile(synth, 99) <= TARGETS["synth_p99"]),
+        ("step median <= 1 ms", np.median(steps) <= TARGETS["step_median"]),
+        ("step p99 <= 3 ms", np.percentile(steps, 99) <= TARGETS["step_p99"]),
+        ("step flat in take length (<= 1.25x)", last / first <= TARGETS["flat"]),
+    ]
+    for name, ok in checks:
+        print(f"{'PASS' if ok else 'FAIL'}  {name}")
+    return 0 if all(ok for _, ok in checks) else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
