@@ -93,24 +93,24 @@ def arm_extension_keys(t: Take, side: str) -> list[int]:
     return [int(p - 6 + np.argmax(reach[p - 6:p + 7])) for p in peaks]
 
 
-def guard_runs(t: Take, shortest: int = 4) -> list[tuple[int, int]]:
-    """Runs (>= `shortest` frames) with both hands above the chest and within 0.6 arm lengths of the head."""
+def guard_runs(t: Take) -> list[tuple[int, int]]:
+    """Guard stances: runs held >= 0.2 s (6 frames) with both hands above the chest and within
+    0.6 arm lengths of the head."""
     arm = sum(t.bones[t.names.index(n)] for n in ("LowerArm_L", "Hand_L"))
     up = np.ones(t.frames, bool)
     for side in "LR":
         hand = t.j(f"Hand_{side}")
         up &= (hand[:, 1] > t.j("Chest")[:, 1]) & (np.linalg.norm(hand - t.j("Head"), axis=1) < 0.6 * arm)
     edges = np.flatnonzero(np.diff(np.r_[0, up.astype(int), 0]))
-    return [(int(a), int(b)) for a, b in zip(edges[::2], edges[1::2]) if b - a >= shortest]
+    return [(int(a), int(b)) for a, b in zip(edges[::2], edges[1::2]) if b - a >= 6]
 
 
-def planted_window(t: Take, side: str, key: int) -> tuple[int, int]:
-    """[first, last + 1) of the frames around `key` where the ankle stays planted."""
-    still = t.foot_speed(side) < STILL_FOOT
+def run_around(mask: np.ndarray, key: int) -> tuple[int, int]:
+    """[first, last + 1) of the run of True in `mask` (F,) that holds `key`."""
     a = b = key
-    while a > 0 and still[a - 1]:
+    while a > 0 and mask[a - 1]:
         a -= 1
-    while b < t.frames - 1 and still[b + 1]:
+    while b < len(mask) - 1 and mask[b + 1]:
         b += 1
     return a, b + 1
 
@@ -187,13 +187,7 @@ def strike_yaw(t: Take, frames, tip: str, root: str) -> float:
 def kick_top(t: Take, key: int) -> np.ndarray:
     """The frames around the key where the kicking foot is within 6 cm of its top (the foot sweeps
     sideways through the top at about 18 degrees a frame, so one frame is not a direction)."""
-    high = t.j("Foot_R")[:, 1] >= t.j("Foot_R")[key, 1] - 6
-    a = b = key
-    while high[a - 1]:
-        a -= 1
-    while high[b + 1]:
-        b += 1
-    return np.arange(a, b + 1)
+    return np.arange(*run_around(t.j("Foot_R")[:, 1] >= t.j("Foot_R")[key, 1] - 6, key))
 
 
 def travel_yaw(t: Take, trim, backwards: bool = False) -> float:
@@ -203,17 +197,17 @@ def travel_yaw(t: Take, trim, backwards: bool = False) -> float:
 
 
 def punches(name: str, side: str, base: str, model: str, label: str) -> list[tuple[Clip, tuple[int, int]]]:
-    """Each full extension from the middle of the guard stance (held >= 0.2 s) before it to the
-    middle of the one after; with the base foot's planted window around the key."""
+    """Each full extension, from the middle of the guard stance before it to the middle of the one
+    after; with the frames around the key where the base foot is planted."""
     t = Take("punch", name)
-    mids = [(a + b) // 2 for a, b in guard_runs(t, 6)]
+    mids = [(a + b) // 2 for a, b in guard_runs(t)]
     clips = []
     for key in arm_extension_keys(t, side):
         trim = (max(m for m in mids if m < key), min(m for m in mids if m > key))
         clips.append((Clip(f"{model}_{len(clips) + 1}", t, trim, key, base,
                            strike_yaw(t, [key], f"Hand_{side}", f"UpperArm_{side}"), label,
                            "trim: guard middle to guard middle; key: full extension; facing: hand - upper arm at key"),
-                      planted_window(t, base[0].upper(), key)))
+                      run_around(t.foot_speed(base[0].upper()) < STILL_FOOT, key)))
     return clips
 
 
