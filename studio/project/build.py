@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -76,17 +77,25 @@ class BuiltProject:
         }
 
 
+@lru_cache(maxsize=256)
+def _load_motion(path: str, mtime_ns: int, size: int) -> Motion:
+    """A BVH file read once per version (rebuilds after every edit reuse it)."""
+    return bvh.load(path)
+
+
 class _Motions:
-    """Each motion file loaded once, checked against the character's skeleton."""
+    """The project's motion clips' files, by clip id."""
 
     def __init__(self, project):
-        self.project, self.loaded = project, {}
+        self.project = project
 
     def __call__(self, clip_id: str) -> Motion:
-        if clip_id not in self.loaded:
-            path = self.project.motion_path(clip_id)
-            self.loaded[clip_id] = bvh.load(path)
-        return self.loaded[clip_id]
+        path = self.project.motion_path(clip_id)
+        try:
+            stat = path.stat()
+        except OSError as error:
+            raise bvh.BVHError(path, None, f"cannot open: {error.strerror or error}") from None
+        return _load_motion(str(path), stat.st_mtime_ns, stat.st_size)
 
 
 def _character(project, motions: _Motions) -> Character:
