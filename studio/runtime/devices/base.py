@@ -78,8 +78,7 @@ class DeviceClock:
     def __init__(self, max_jump_s: float = 1.0) -> None:
         self.max_jump_s = max_jump_s
         self._offset: float | None = None
-        self._last_device = -math.inf
-        self._last_mapped = -math.inf
+        self._last_device = self._last_arrival = self._last_mapped = -math.inf
 
     def reset(self) -> None:
         """Take a new offset at the next frame (a new connection)."""
@@ -88,16 +87,16 @@ class DeviceClock:
     def map(self, device_time: float, arrival: float) -> float:
         """Device seconds -> receiver seconds, never earlier than the last frame's.
 
-        A device clock that goes back or drifts more than max_jump_s from the arrivals
-        re-anchors the offset at this frame."""
-        if self._offset is not None and (
-            device_time < self._last_device
-            or abs(device_time + self._offset - arrival) > self.max_jump_s
+        The offset is re-taken at this frame when the device clock goes back, or leaps ahead
+        of the arrivals by more than max_jump_s from one frame to the next (a device restart);
+        a slow drift between the clocks is kept, so that it shows in the latencies."""
+        if self._offset is not None and not (
+            0 <= device_time - self._last_device <= arrival - self._last_arrival + self.max_jump_s
         ):
             self._offset = None
         if self._offset is None:
             self._offset = max(arrival, self._last_mapped) - device_time
-        self._last_device = device_time
+        self._last_device, self._last_arrival = device_time, arrival
         self._last_mapped = device_time + self._offset
         return self._last_mapped
 
