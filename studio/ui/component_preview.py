@@ -1,0 +1,329 @@
+"""What each principal component does, shared by the pose and action model tabs.
+
+`FigureRow`: a GL view with poses side by side on the ground. `ComponentPreview`: for every
+component its pose at θ_j = −1, 0, +1 (the original's Figures 4 and 5) and a sweep slider for the
+selected one. `ComponentTable`: explained variance, hand DOF (editable), w_min, w_max, |ΔC|.
+`assignment_command` / `component_count_command`: the edits those widgets ask for, as one step.
+"""
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import numpy as np
+from PySide6.QtCore import QEvent, QObject, QSignalBlocker, Qt, Signal
+from PySide6.QtGui import QVector3D
+from PySide6.QtWidgets import (
+    QComboBox, QFrame, QGridLayout, QHBoxLayout, QLabel, QSizePolicy, QSlider, QTableWidget, QTableWidgetItem,
+    QVBoxLayout, QWidget,
+)
+
+from studio.model.features import FeatureSpace
+from studio.project import Project
+from studio.project.commands import Command, Macro, set_assignment, set_components, set_pose_k
+
+from .viewport import SkeletonView, StickFigure
+
+MIN_COLOR = (0.40, 0.65, 1.0, 1.0)
+AVERAGE_COLOR = (0.88, 0.88, 0.92, 1.0)
+MAX_COLOR = (1.0, 0.62, 0.25, 1.0)
+KEY_POSE_COLOR = (0.95, 0.30, 0.30, 1.0)
+SWEEP_COLOR = (0.45, 1.0, 0.55, 1.0)
+GHOST_COLOR = (0.55, 0.55, 0.62, 0.45)
+SELECTED_STYLE = "QFrame#cell { border: 2px solid #e8a33a; }"
+CELL_STYLE = "QFrame#cell { border: 2px solid transparent; }"
+
+
+def _html(color) -> str:
+    return "#" + "".join(f"{round(255 * c):02x}" for c in color[:3])
+
+
+def _ground(point: np.ndarray) -> np.ndarray:
+    return np.array([point[0], 0.0, point[2]])
+
+
+class FigureRow(SkeletonView):
+    """Poses side by side along x on the ground, each moved so that its anchor (e.g. the pelvis of
+    the average pose) stands at its slot: shifts relative to the anchor stay visible. Optional dim
+    ghosts share the slots; the camera frames the whole row from the front."""
+
+    MARGIN = 0.15  # metres between neighbouring figures
+    FOV = 35.0  # horizontal field of view, degrees: narrow, so near and far limbs keep their size
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.setMinimumSize(160, 140)
+        self.figures: list[StickFigure] = []
+        self.ghosts: list[StickFigure] = []
+        self._parents: np.ndarray | None = None
+        self._hidden: tuple[int, ...] = ()
+        self._slots = np.zeros(0)
+        self._size = (1.0, 1.8, 0.0)  # width, height, reach toward the camera of what is shown, metres
+        self.opts["fov"] = self.FOV
+
+    def set_poses(self, parents: np.ndarray, hidden: Sequence[int], poses: Sequence[np.ndarray],
+                  anchors: Sequence[np.ndarray], colors: Sequence, ghosts: Sequence[np.ndarray] = ()) -> None:
+        """Show poses (each (J, 3) metres, y up); anchors (N, 3) are the points put at the slots."""
+        self._ensure(parents, tuple(hidden), len(poses), len(ghosts))
+        shifted = [np.asarray(p) - _ground(a) for p, a in zip(poses, anchors)]
+        ghost_shifted = [np.asarray(g) - _ground(a) for g, a in zip(ghosts, anchors)]
+        shown = [j for j in range(len(parents)) if j not in self._hidden]
+        every = np.concatenate([p[shown] for p in shifted + ghost_shifted])
+        half_width = max(np.abs(every[:, 0]).max(), 0.25)
+        spacing = 2 * half_width + self.MARGIN
+        self._slots = (np.arange(len(poses)) - (len(poses) - 1) / 2) * spacing
+        for i, (figure, pose) in enumerate(zip(self.figures, shifted)):
+            figure.set_pose(pose + [self._slots[i], 0.0, 0.0])
+            figure.set_color(colors[i])
+        for i, (ghost, pose) in enumerate(zip(self.ghosts, ghost_shifted)):
+            ghost.set_pose(pose + [self._slots[i], 0.0, 0.0])
+        self._size = (len(poses) * spacing, float(max(every[:, 1].max(), 0.5)), float(max(every[:, 2].max(), 0.0)))
+        self._frame()
+
+    def move_figure(self, i: int, pose: np.ndarray, anchor: np.ndarray) -> None:
+        """Re-pose figure i at its slot, keeping the row's layout and camera."""
+        self.figures[i].set_pose(np.asarray(pose) - _ground(anchor) + [self._slots[i], 0.0, 0.0])
+
+    def _ensure(self, parents, hidden, count, ghost_count) -> None:
+        """Figures and ghosts for this skeleton, created or removed to match the counts."""
+        same = self._parents is not None and np.array_equal(self._parents, parents) and self._hidden == hidden
+        if not same:
+            for figure in self.figures + self.ghosts:
+                self._drop(figure)
+            self.figures, self.ghosts = [], []
+            self._parents, self._hidden = np.array(parents), hidden
+        while len(self.figures) > count:
+            self._drop(self.figures.pop())
+        while len(self.ghosts) > ghost_count:
+            self._drop(self.ghosts.pop())
+        while len(self.figures) < count:
+            self.figures.append(self.add_figure(parents, hidden=hidden))
+        while len(self.ghosts) < ghost_count:
+            self.ghosts.append(self.add_figure(parents, GHOST_COLOR, width=2.0, hidden=hidden))
+
+    def _drop(self, figure: StickFigure) -> None:
+        self.removeItem(figure.bones)
+        self.removeItem(figure.joints)
+
+    def _frame(self) -> None:
+        """Camera in front of the row, far enough for its width and height to fit this view."""
+        width, height, reach = self._size
+        aspect = max(self.height(), 1) / max(self.width(), 1)
+        tan_half = np.tan(np.radians(self.FOV / 2))
+        distance = 1.15 * max(width / 2 / tan_half, height / 2 / (tan_half * aspect)) + reach
+        self.setCameraPosition(pos=QVector3D(0.0, 0.0, height / 2), distance=float(distance), elevation=8,
+                               azimuth=-90)
+
+    def resizeEvent(self, event) -> None:
+        super().resizeEvent(event)
+        self._frame()
+
+
+class ComponentPreview(QWidget):
+    """A grid of `FigureRow`s (component j at θ_j = −1, 0, +1, the others 0) and a sweep view:
+    the selected component at the slider's θ_j over a ghost of the average pose."""
+
+    selected_changed = Signal(int)
+    COLUMNS = 3
+
+    def __init__(self, parent=None, average_color=AVERAGE_COLOR, symbol: str = "θ"):
+        super().__init__(parent)
+        self.average_color, self.symbol = average_color, symbol
+        self.cells: list[tuple[QFrame, QLabel, FigureRow]] = []
+        self.selected = 0
+        self._count = 0
+        self._pose_of: Callable[[np.ndarray], np.ndarray] | None = None
+        self._features: FeatureSpace | None = None
+        self._average = self._anchor = None
+        self._titles: list[str] = []
+
+        self.grid = QGridLayout()
+        self.grid.setSpacing(4)
+        self.legend = QLabel(" · ".join(
+            f"<span style='color:{_html(color)}'>■</span> {symbol}<sub>j</sub> = {value}"
+            for color, value in ((MIN_COLOR, "−1"), (average_color, "0"), (MAX_COLOR, "+1"))))
+        self.legend.setStyleSheet("background: #1e2026; color: #d8d8de; padding: 2px 6px;")
+        grid_column = QVBoxLayout()
+        grid_column.setContentsMargins(0, 0, 0, 0)
+        grid_column.addWidget(self.legend)
+        grid_column.addLayout(self.grid, 1)
+        grid_box = QWidget()
+        grid_box.setLayout(grid_column)
+        self.sweep_title = QLabel()
+        self.sweep_title.setWordWrap(True)
+        self.sweep_view = FigureRow()
+        self.sweep_view.setMinimumSize(220, 260)
+        self.slider = QSlider(Qt.Orientation.Horizontal)
+        self.slider.setRange(-100, 100)
+        self.slider.setPageStep(25)
+        self.slider.setTickPosition(QSlider.TickPosition.TicksBelow)
+        self.slider.setTickInterval(50)
+        self.slider.valueChanged.connect(self._update_sweep)
+        self.sweep_label = QLabel()
+        sweep = QVBoxLayout()
+        sweep.addWidget(self.sweep_title)
+        sweep.addWidget(self.sweep_view, 1)
+        sweep.addWidget(self.slider)
+        sweep.addWidget(self.sweep_label)
+        sweep_box = QWidget()
+        sweep_box.setLayout(sweep)
+        sweep_box.setMaximumWidth(340)
+        layout = QHBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.addWidget(grid_box, 3)
+        layout.addWidget(sweep_box, 1)
+
+    @property
+    def sweep_value(self) -> float:
+        """The selected component's coefficient in the sweep view, in [-1, 1]."""
+        return self.slider.value() / 100
+
+    def set_model(self, features: FeatureSpace, count: int, pose_of: Callable[[np.ndarray], np.ndarray],
+                  titles: Sequence[str]) -> None:
+        """Show `count` components; pose_of maps coefficients (count,) to joint positions (J, 3)."""
+        self._features, self._count, self._pose_of, self._titles = features, count, pose_of, list(titles)
+        parents, hidden = features.character.skeleton.parents, features.ancestors
+        self._average = pose_of(np.zeros(count))
+        self._anchor = self._average[features.pelvis]
+        while len(self.cells) < count:
+            self._add_cell()
+        columns = min(self.COLUMNS, max(count, 1))
+        for j, (cell, title, row) in enumerate(self.cells):
+            cell.setVisible(j < count)
+            if j >= count:
+                continue
+            self.grid.addWidget(cell, j // columns, j % columns)
+            unit = np.eye(count)[j]
+            poses = [pose_of(-unit), self._average, pose_of(unit)]
+            title.setText(titles[j])
+            row.set_poses(parents, hidden, poses, [self._anchor] * 3, [MIN_COLOR, self.average_color, MAX_COLOR])
+        self.sweep_view.set_poses(parents, hidden, [self._average], [self._anchor], [SWEEP_COLOR],
+                                  ghosts=[self._average])
+        self.select(min(self.selected, count - 1), force=True)
+
+    def clear(self) -> None:
+        self._count = 0
+        for cell, _, _ in self.cells:
+            cell.hide()
+
+    def select(self, j: int, force: bool = False) -> None:
+        """Make component j the swept one (highlighted)."""
+        if (j == self.selected and not force) or not 0 <= j < self._count:
+            return
+        changed = j != self.selected
+        self.selected = j
+        for i, (cell, _, _) in enumerate(self.cells):
+            cell.setStyleSheet(SELECTED_STYLE if i == j else CELL_STYLE)
+        self.sweep_title.setText(f"Sweep: {self._titles[j]}")
+        self._update_sweep()
+        if changed:
+            self.selected_changed.emit(j)
+
+    def eventFilter(self, watched: QObject, event: QEvent) -> bool:
+        if event.type() == QEvent.Type.MouseButtonPress:
+            for j, (cell, title, row) in enumerate(self.cells):
+                if watched in (title, row):
+                    self.select(j)
+        return False
+
+    def _add_cell(self) -> None:
+        cell = QFrame()
+        cell.setObjectName("cell")
+        cell.setStyleSheet(CELL_STYLE)
+        title = QLabel()
+        title.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Fixed)
+        row = FigureRow()
+        for widget in (title, row):
+            widget.installEventFilter(self)
+        box = QVBoxLayout(cell)
+        box.setContentsMargins(2, 2, 2, 2)
+        box.setSpacing(1)
+        box.addWidget(title)
+        box.addWidget(row, 1)
+        self.cells.append((cell, title, row))
+
+    def _update_sweep(self) -> None:
+        if not self._count:
+            return
+        value = self.sweep_value
+        coefficients = np.zeros(self._count)
+        coefficients[self.selected] = value
+        self.sweep_view.move_figure(0, self._pose_of(coefficients), self._anchor)
+        self.sweep_label.setText(f"{self.symbol}{self.selected + 1} = {value:+.2f}")
+
+
+def component_titles(model, symbol: str = "PC") -> list[str]:
+    """'PC1 · 56% · right_index' for each component of a pose or action model."""
+    return [f"{symbol}{j + 1} · {100 * model.pca.explained[j]:.0f}% · {model.assignment.dof_of(j) or 'no DOF'}"
+            for j in range(model.pca.k)]
+
+
+class ComponentTable(QTableWidget):
+    """One row per component: explained variance, the hand DOF that drives it (a combo: "auto: …"
+    follows Eq. 4, a DOF name pins it), w_min, w_max and |ΔC| in cm. Edits come out as
+    `assignment_chosen(component, dof or None)`."""
+
+    assignment_chosen = Signal(int, object)
+    HEADERS = ("Component", "Explained", "Hand DOF", "w_min", "w_max", "|ΔC| (cm)")
+
+    def __init__(self, parent=None):
+        super().__init__(0, len(self.HEADERS), parent)
+        self.setHorizontalHeaderLabels(self.HEADERS)
+        self.verticalHeader().hide()
+        self.setSelectionBehavior(QTableWidget.SelectionBehavior.SelectRows)
+        self.setSelectionMode(QTableWidget.SelectionMode.SingleSelection)
+        self.setEditTriggers(QTableWidget.EditTrigger.NoEditTriggers)
+        self.horizontalHeader().setStretchLastSection(True)
+        self.combos: list[QComboBox] = []
+
+    def set_model(self, model, dofs: Sequence[str], overrides: dict[str, int]) -> None:
+        """Fill from a built pose or action model and the project's overrides (DOF -> component)."""
+        blocker = QSignalBlocker(self)
+        selected = self.currentRow()
+        self.setRowCount(model.pca.k)
+        self.combos = []
+        for j in range(model.pca.k):
+            values = [f"PC{j + 1}", f"{100 * model.pca.explained[j]:.1f} %", None,
+                      f"{model.pca.w_min[j]:.3f}", f"{model.pca.w_max[j]:.3f}",
+                      f"{100 * np.linalg.norm(model.shifts[j]):.1f}"]
+            for column, text in enumerate(values):
+                if text is not None:
+                    item = QTableWidgetItem(text)
+                    item.setTextAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
+                    self.setItem(j, column, item)
+            pinned = next((d for d, c in overrides.items() if c == j), None)
+            combo = QComboBox()
+            combo.addItem(f"auto: {model.assignment.dof_of(j) or '—'}", None)
+            for dof in dofs:
+                combo.addItem(dof, dof)
+            combo.setCurrentIndex(0 if pinned is None else 1 + list(dofs).index(pinned))
+            combo.activated.connect(lambda index, j=j, combo=combo: self.assignment_chosen.emit(j, combo.itemData(index)))
+            self.setCellWidget(j, 2, combo)
+            self.combos.append(combo)
+        self.resizeColumnsToContents()
+        self.selectRow(min(max(selected, 0), model.pca.k - 1))
+        del blocker
+
+
+def _spec(project: Project, model: str | None):
+    return project.pose_model if model is None else project.action_model(model)
+
+
+def assignment_command(project: Project, model: str | None, component: int, dof: str | None) -> Command | None:
+    """Pin `dof` to `component` (None: give the component back to Eq. 4), first unpinning any other
+    DOF pinned to it; None when nothing would change."""
+    pinned = _spec(project, model).assignment
+    steps = [set_assignment(project, model, d, None) for d, c in pinned.items() if c == component and d != dof]
+    if dof is not None and pinned.get(dof) != component:
+        steps.append(set_assignment(project, model, dof, component))
+    if len(steps) <= 1:
+        return steps[0] if steps else None
+    return Macro(f"Assign {dof or 'auto'} to PC{component + 1}", steps)
+
+
+def component_count_command(project: Project, model: str | None, count: int) -> Command:
+    """Set k (pose model, `model` None) or n' (action model), first unpinning DOFs pinned to the
+    components that go away."""
+    pinned = _spec(project, model).assignment
+    change = set_pose_k(project, count) if model is None else set_components(project, model, count)
+    steps = [set_assignment(project, model, d, None) for d, c in pinned.items() if c >= count]
+    return Macro(change.text, steps + [change]) if steps else change

@@ -1,0 +1,65 @@
+"""Helpers for the model-view tests: a context on a project folder, mouse drags on pyqtgraph plots,
+and a count of drawn pixels in a GL view."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from PySide6.QtCore import QEvent, QPointF, Qt
+from PySide6.QtGui import QMouseEvent
+from PySide6.QtWidgets import QApplication
+
+from studio.ui.context import ProjectContext
+
+BACKGROUND_BGR = np.array([38, 32, 30])  # SkeletonView's background (30, 32, 38) as renderToArray's BGR
+
+
+def open_context(folder: Path) -> ProjectContext:
+    context = ProjectContext()
+    context.open(folder)
+    assert context.built is not None
+    return context
+
+
+def drawn_pixels(view, size=(240, 200)) -> int:
+    """Pixels of a GL view that stand out from its dark background (the bones and joints)."""
+    image = view.renderToArray(size)  # (h, w, 4) BGRA
+    return int((np.abs(image[..., :3].astype(int) - BACKGROUND_BGR).sum(-1) > 200).sum())
+
+
+def pixel(plot, x: float, y: float):
+    """Where the data point (x, y) of a pyqtgraph PlotWidget is, in its viewport's pixels."""
+    return plot.mapFromScene(plot.getPlotItem().getViewBox().mapViewToScene(QPointF(x, y)))
+
+
+def _send(target, kind, point, button, buttons) -> None:
+    local = QPointF(point)
+    event = QMouseEvent(kind, local, QPointF(target.mapToGlobal(point)), button, buttons,
+                        Qt.KeyboardModifier.NoModifier)
+    QApplication.sendEvent(target, event)
+
+
+def drag(qtbot, plot, start, end, steps: int = 8) -> None:
+    """Press the left button at data point `start`, move in steps (slower than pyqtgraph's mouse
+    rate limit) to `end`, release there."""
+    target = plot.viewport()
+    a, b = pixel(plot, *start), pixel(plot, *end)
+    left, none = Qt.MouseButton.LeftButton, Qt.MouseButton.NoButton
+    _send(target, QEvent.Type.MouseMove, a, none, none)
+    _send(target, QEvent.Type.MouseButtonPress, a, left, left)
+    for i in range(1, steps + 1):
+        qtbot.wait(15)
+        _send(target, QEvent.Type.MouseMove, a + (b - a) * (i / steps), none, left)
+    qtbot.wait(15)
+    _send(target, QEvent.Type.MouseButtonRelease, b, left, none)
+
+
+def click(plot, x: float, y: float, double: bool = False) -> None:
+    """A left click (or double click) at data point (x, y)."""
+    target, point = plot.viewport(), pixel(plot, x, y)
+    left, none = Qt.MouseButton.LeftButton, Qt.MouseButton.NoButton
+    _send(target, QEvent.Type.MouseButtonPress, point, left, left)
+    _send(target, QEvent.Type.MouseButtonRelease, point, left, none)
+    if double:
+        _send(target, QEvent.Type.MouseButtonDblClick, point, left, left)
+        _send(target, QEvent.Type.MouseButtonRelease, point, left, none)
