@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -38,7 +39,15 @@ class Character:
 
 def yaw_matrix(yaw: float | np.ndarray) -> np.ndarray:
     """Rotation about +Y by `yaw` radians: (3, 3), or (N, 3, 3) for an array (0 = facing +Z)."""
+    if np.ndim(yaw) == 0:
+        return _yaw_matrix(float(yaw)).copy()
     return Rotation.from_euler("Y", np.atleast_1d(yaw)).as_matrix().reshape(np.shape(yaw) + (3, 3))
+
+
+@lru_cache(maxsize=64)
+def _yaw_matrix(yaw: float) -> np.ndarray:
+    """A performance decodes at one heading for many frames: build its matrix once."""
+    return Rotation.from_euler("Y", yaw).as_matrix()
 
 
 @dataclass(frozen=True)

@@ -159,9 +159,7 @@ class FeatureSpace:
         n, skeleton = f.shape[0], self.character.skeleton
         offsets = self.character.rest_translations
         parents = skeleton.parents
-        rotations = _from_euler(np.concatenate(
-            [f[:, 3:6, None], f[:, 9:12, None], f[:, 15:18, None], f[:, 20:].reshape(n, -1, 3).swapaxes(1, 2)],
-            axis=2).swapaxes(1, 2))
+        rotations = _from_euler(np.concatenate([f[:, 3:6], f[:, 9:12], f[:, 15:18], f[:, 20:]], axis=1).reshape(n, -1, 3))
         deltas = rotations[:, :3]
         local = np.broadcast_to(self.rest_local, (n,) + self.rest_local.shape).copy()
         local[:, self.joints] = self.rest_local[self.joints] @ rotations[:, 3:]
