@@ -1,0 +1,293 @@
+"""An action control model tab: its examples and key poses, its components, and the time of no return."""
+from __future__ import annotations
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import QSignalBlocker, Qt
+from PySide6.QtWidgets import (
+    QCheckBox, QHBoxLayout, QLabel, QListWidget, QSpinBox, QSplitter, QTableWidget, QTableWidgetItem, QVBoxLayout,
+    QWidget,
+)
+
+from studio.model.action_model import ActionModel, warp
+from studio.model.assignment import ACTION_DOFS
+from studio.project import commands
+
+from .component_preview import (
+    KEY_POSE_COLOR, ComponentPreview, ComponentTable, FigureRow, assignment_command, component_count_command,
+    component_titles,
+)
+from .context import ProjectContext
+
+NO_RETURN_COLOR = (232, 163, 58)
+CURVE_COLOR = (120, 170, 235)
+KEY_MARK_COLOR = tuple(round(255 * c) for c in KEY_POSE_COLOR[:3])
+SAMPLES = 241  # points per curve over normalised time
+ROW_HEIGHT = 0.7  # of each example's row (1.0) taken by its curve
+
+
+def idle_fingers_statement(model: ActionModel, dofs=ACTION_DOFS) -> str:
+    """'3 examples span 2 components: the left ring finger does nothing' (METHOD §6)."""
+    m, k = len(model.examples), model.n_phi
+    text = f"{m} examples span {k} component{'s' if k != 1 else ''}"
+    if model.pca.dropped:
+        text += f" (of the {k + model.pca.dropped} asked for)"
+    idle = [d for d in dofs if d not in model.assignment.component]
+    if not idle:
+        return text + ": each finger shapes the key pose"
+    side = idle[0].split("_")[0]
+    fingers = " and ".join(d.split("_")[1] for d in idle)
+    return text + f": the {side} {fingers} finger{'s do' if len(idle) > 1 else ' does'} nothing"
+
+
+def fastest_joint_speed(model: ActionModel, example, t: np.ndarray) -> np.ndarray:
+    """Speed (m/s) of the example's fastest joint at normalised times t (N,), through the model's time warp."""
+    positions = model.features.decode(example.features).global_positions  # (T, J, 3)
+    speed = np.linalg.norm(np.diff(positions, axis=0), axis=-1).max(axis=1) / example.frame_time  # (T-1,)
+    frames = warp(t, model.t_key, example.key, len(example.features))
+    return np.interp(frames, np.arange(len(speed)) + 0.5, speed)
+
+
+class TimelineStrip(pg.PlotWidget):
+    """Every example on one normalised-time axis (0, t_key, 1 aligned by the warp): one row each with
+    its fastest joint's speed, its key pose mark at t_key, and the draggable time of no return."""
+
+    def __init__(self, parent=None):
+        super().__init__(parent, background=(30, 32, 38))
+        self.setMenuEnabled(False)
+        self.setMouseEnabled(False, False)
+        self.hideButtons()
+        self.getAxis("left").hide()
+        self.setLabel("bottom", "normalised action time t")
+        self.setMinimumHeight(150)
+        self.region = pg.LinearRegionItem((0.5, 1.0), movable=False, brush=(*NO_RETURN_COLOR, 35),
+                                          pen=pg.mkPen(None))
+        self.key_line = pg.InfiniteLine(angle=90, movable=False, pen=pg.mkPen(KEY_MARK_COLOR, style=Qt.PenStyle.DashLine),
+                                        label="key pose", labelOpts={"position": 0.05, "color": KEY_MARK_COLOR})
+        self.line = pg.InfiniteLine(0.5, angle=90, movable=True, bounds=(0.0, 1.0),
+                                    pen=pg.mkPen(NO_RETURN_COLOR, width=3), hoverPen=pg.mkPen((255, 220, 150), width=5),
+                                    label="no return {value:.2f}",
+                                    labelOpts={"position": 0.96, "color": NO_RETURN_COLOR, "fill": (30, 32, 38, 200)})
+        self.marks = pg.ScatterPlotItem(size=9, brush=KEY_MARK_COLOR, pen=None)
+        for item in (self.region, self.key_line, self.marks, self.line):
+            self.addItem(item)
+        self.curves: list[pg.PlotDataItem] = []
+        self.labels: list[pg.TextItem] = []
+
+    def set_model(self, model: ActionModel, labels: list[str]) -> None:
+        """One row per example (the first on top); curves share one speed scale."""
+        t = np.linspace(0.0, 1.0, SAMPLES)
+        speeds = [fastest_joint_speed(model, e, t) for e in model.examples]
+        scale = ROW_HEIGHT / max(max(s.max() for s in speeds), 1e-9)
+        for item in self.curves + self.labels:
+            self.removeItem(item)
+        self.curves, self.labels = [], []
+        m = len(speeds)
+        key_y = []
+        for i, (speed, label) in enumerate(zip(speeds, labels)):
+            base = m - 1 - i
+            curve = pg.PlotDataItem(t, base + 0.05 + scale * speed, pen=pg.mkPen(CURVE_COLOR, width=1.5))
+            text = pg.TextItem(f"{label} · peak {speed.max():.1f} m/s", color=(210, 210, 220), anchor=(0, 0),
+                               fill=(30, 32, 38, 170))
+            text.setPos(0.005, base + 1.0)
+            self.curves.append(curve)
+            self.labels.append(text)
+            self.addItem(curve)
+            self.addItem(text)
+            key_y.append(base + 0.05 + scale * np.interp(model.t_key, t, speed))
+        self.marks.setData([model.t_key] * m, key_y)
+        self.key_line.setValue(model.t_key)
+        self.setXRange(0.0, 1.0, padding=0.01)
+        self.setYRange(0.0, m + 0.3, padding=0.02)
+        self.set_no_return(model.no_return)
+
+    def set_no_return(self, value: float) -> None:
+        """Move the mark and the shaded 'plays out by itself' region (no signals)."""
+        self.line.setValue(value)  # emits no sigDragged / sigPositionChangeFinished, so no edit
+        self.region.setRegion((value, 1.0))
+
+
+class ActionModelTab(QWidget):
+    """One action model; edits go through commands, the view follows `context.built`."""
+
+    def __init__(self, context: ProjectContext, model_name: str, parent=None):
+        super().__init__(parent)
+        self.context, self.model_name = context, model_name
+        self._press_no_return: float | None = None
+
+        self.title = QLabel()
+        self.title.setTextFormat(Qt.TextFormat.RichText)
+        self.statement = QLabel()
+        self.statement.setWordWrap(True)
+        self.components_spin = QSpinBox()
+        self.components_spin.setRange(1, 5)
+        self.components_spin.setPrefix("components n' = ")
+        self.components_spin.setKeyboardTracking(False)
+        self.components_spin.valueChanged.connect(self._on_components)
+        self.moves_body = QCheckBox("moves the body")
+        self.moves_body.toggled.connect(self._on_moves_body)
+        self.examples = QTableWidget(0, 4)
+        self.examples.setHorizontalHeaderLabels(("Motion", "Trim", "Key frame", "Duration"))
+        self.examples.verticalHeader().hide()
+        self.examples.setEditTriggers(QTableWidget.EditTrigger.NoEditTriggers)
+        self.examples.horizontalHeader().setStretchLastSection(True)
+        self.key_poses = FigureRow()
+        self.table = ComponentTable()
+        self.table.assignment_chosen.connect(self._on_assignment)
+        self.table.itemSelectionChanged.connect(self._on_row_selected)
+        self.preview = ComponentPreview(average_color=KEY_POSE_COLOR, symbol="φ")
+        self.preview.selected_changed.connect(self._on_component_selected)
+        self.timeline = TimelineStrip()
+        self.timeline.line.sigDragged.connect(self._on_no_return_dragged)
+        self.timeline.line.sigPositionChangeFinished.connect(self._on_no_return_released)
+
+        header = QHBoxLayout()
+        header.addWidget(self.title, 1)
+        header.addWidget(self.components_spin)
+        header.addWidget(self.moves_body)
+        left = QSplitter(Qt.Orientation.Vertical)
+        left.addWidget(self.examples)
+        key_box = QWidget()
+        key_layout = QVBoxLayout(key_box)
+        key_layout.setContentsMargins(0, 0, 0, 0)
+        key_layout.addWidget(QLabel("Primary key poses of the examples"))
+        key_layout.addWidget(self.key_poses, 1)
+        left.addWidget(key_box)
+        right = QSplitter(Qt.Orientation.Vertical)
+        right.addWidget(self.table)
+        right.addWidget(self.preview)
+        right.setSizes([120, 400])
+        top = QSplitter()
+        top.addWidget(left)
+        top.addWidget(right)
+        top.setSizes([380, 900])
+        body = QSplitter(Qt.Orientation.Vertical)
+        body.addWidget(top)
+        body.addWidget(self.timeline)
+        body.setSizes([560, 200])
+        layout = QVBoxLayout(self)
+        layout.addLayout(header)
+        layout.addWidget(self.statement)
+        layout.addWidget(body, 1)
+
+        context.built_changed.connect(self._on_built)
+        self._on_built()
+
+    def set_model_name(self, name: str) -> None:
+        self.model_name = name
+        self._on_built()
+
+    @property
+    def model(self) -> ActionModel | None:
+        built = self.context.built
+        return None if built is None else next((a for a in built.actions if a.name == self.model_name), None)
+
+    # --- model -> view -------------------------------------------------------------------------
+
+    def _on_built(self) -> None:
+        model = self.model
+        self.setEnabled(model is not None)
+        if model is None:
+            self.title.setText(f"No action model named {self.model_name!r}")
+            self.statement.clear()
+            return
+        project = self.context.project
+        spec = project.action_model(self.model_name)
+        clips = [project.motion(i) for i in spec.examples]
+        self.title.setText(f"<b>{model.name}</b> — {len(model.examples)} examples, key pose at t = {model.t_key:.2f}, "
+                           f"round trip ≤ {self.context.built.round_trip_mm[model.name]:.1f} mm")
+        self.statement.setText(idle_fingers_statement(model))
+        with QSignalBlocker(self.components_spin):
+            self.components_spin.setValue(spec.components)
+        with QSignalBlocker(self.moves_body):
+            self.moves_body.setChecked(spec.moves_body)
+        self._show_examples(model, clips)
+        self.table.set_model(model, ACTION_DOFS, spec.assignment)
+        self.preview.set_model(model.features, model.n_phi, lambda phi: model.key_pose(phi).global_positions,
+                               component_titles(model, "φ"))
+        labels = [f"{c.id} · frames {c.trim[0]}–{c.trim[1]} · key {c.key_frame}" for c in clips]
+        self.timeline.set_model(model, labels)
+
+    def _show_examples(self, model: ActionModel, clips) -> None:
+        self.examples.setRowCount(len(clips))
+        for i, (clip, example) in enumerate(zip(clips, model.examples)):
+            values = (clip.id, f"{clip.trim[0]}–{clip.trim[1]}", str(clip.key_frame), f"{example.duration:.2f} s")
+            for column, text in enumerate(values):
+                self.examples.setItem(i, column, QTableWidgetItem(text))
+        self.examples.resizeColumnsToContents()
+        features = model.features
+        keys = [features.decode(e.features[e.key]).global_positions for e in model.examples]
+        self.key_poses.set_poses(features.character.skeleton.parents, features.ancestors, keys,
+                                 [k[features.pelvis] for k in keys], [KEY_POSE_COLOR] * len(keys))
+
+    # --- view -> commands ----------------------------------------------------------------------
+
+    def _push(self, command) -> None:
+        if command is not None:
+            self.context.push(command)
+
+    def _on_components(self, count: int) -> None:
+        self._push(component_count_command(self.context.project, self.model_name, count))
+
+    def _on_moves_body(self, moves: bool) -> None:
+        self._push(commands.set_moves_body(self.context.project, self.model_name, moves))
+
+    def _on_assignment(self, component: int, dof: str | None) -> None:
+        self._push(assignment_command(self.context.project, self.model_name, component, dof))
+
+    def _on_no_return_dragged(self) -> None:
+        """Live preview through the mutator; the press value is kept for the one command on release."""
+        project = self.context.project
+        if self._press_no_return is None:
+            self._press_no_return = project.action_model(self.model_name).no_return
+        value = round(float(self.timeline.line.value()), 3)
+        project.set_no_return(self.model_name, value)
+        self.timeline.region.setRegion((value, 1.0))
+
+    def _on_no_return_released(self) -> None:
+        old, self._press_no_return = self._press_no_return, None
+        value = round(float(self.timeline.line.value()), 3)
+        if old is not None and value != old:
+            self._push(commands.set_no_return(self.context.project, self.model_name, value, old=old))
+
+    def _on_row_selected(self) -> None:
+        if self.table.currentRow() >= 0:
+            self.preview.select(self.table.currentRow())
+
+    def _on_component_selected(self, j: int) -> None:
+        with QSignalBlocker(self.table):
+            self.table.selectRow(j)
+
+
+class ActionModelsTab(QWidget):
+    """The project's action models in a list, the chosen one shown by an `ActionModelTab`."""
+
+    def __init__(self, context: ProjectContext, parent=None):
+        super().__init__(parent)
+        self.context = context
+        self.models = QListWidget()
+        self.models.setMaximumWidth(160)
+        self.models.currentTextChanged.connect(self._on_chosen)
+        self.view = ActionModelTab(context, "")
+        layout = QHBoxLayout(self)
+        layout.addWidget(self.models)
+        layout.addWidget(self.view, 1)
+        context.built_changed.connect(self._on_models_changed)
+        context.project_changed.connect(self._on_models_changed)
+        if context.project is not None:
+            self._on_models_changed()
+
+    def _on_models_changed(self) -> None:
+        names = [spec.name for spec in self.context.project.action_models]
+        current = self.models.currentItem().text() if self.models.currentItem() else None
+        with QSignalBlocker(self.models):
+            self.models.clear()
+            self.models.addItems(names)
+            row = names.index(current) if current in names else 0
+            self.models.setCurrentRow(row if names else -1)
+        if names and names[row] != self.view.model_name:
+            self.view.set_model_name(names[row])
+
+    def _on_chosen(self, name: str) -> None:
+        if name:
+            self.view.set_model_name(name)
