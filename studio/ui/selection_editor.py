@@ -1,0 +1,259 @@
+"""The selection space [-1, 1]² (METHOD §7): models as draggable points with radius circles over the
+RBF field of `studio.model.selection.SelectionSpace`, and an optional current control point."""
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import QRectF, Qt, Signal
+from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QVBoxLayout, QWidget
+
+from studio.model.selection import SelectionSpace
+from studio.project import commands
+from studio.project.errors import ProjectError
+
+from .context import ProjectContext
+
+PALETTE = np.array([(66, 135, 245), (235, 94, 85), (80, 200, 120), (240, 180, 60), (170, 110, 230),
+                    (60, 200, 210), (230, 120, 190), (160, 160, 90)], dtype=float)
+POINT_COLOR = (40, 120, 255)
+RESOLUTION = 161  # field pixels per side
+MIN_RADIUS, MAX_RADIUS = 0.05, 2.0 * np.sqrt(2.0)
+HANDLE_ANGLES = np.radians([45, 135, 315, 225, 90, 0, 270, 180])  # where the radius handle may sit, in order
+
+
+def _colour(k: int) -> tuple[int, int, int]:
+    return tuple(int(c) for c in PALETTE[k % len(PALETTE)])
+
+
+def field_image(space: SelectionSpace, resolution: int = RESOLUTION) -> np.ndarray:
+    """(resolution, resolution, 3) uint8 over [-1, 1]², row 0 at y = -1: the winner's colour, its
+    brightness by the winner's score d_k (Eq. 9, from `SelectionSpace.field`)."""
+    centres = -1.0 + (np.arange(resolution) + 0.5) * 2.0 / resolution
+    winner, score = space.field(centres, centres)
+    return (PALETTE[winner % len(PALETTE)] * (0.12 + 0.88 * score)[..., None]).astype(np.uint8)
+
+
+def _handle_position(centre: np.ndarray, radius: float) -> np.ndarray:
+    """The first point of the circle at HANDLE_ANGLES inside [-1, 1]², else the one nearest the origin."""
+    points = centre + radius * np.stack([np.cos(HANDLE_ANGLES), np.sin(HANDLE_ANGLES)], axis=1)
+    inside = np.abs(points).max(axis=1) <= 0.97
+    return points[np.argmax(inside)] if inside.any() else points[np.argmin(np.abs(points).max(axis=1))]
+
+
+class _Marker(pg.TargetItem):
+    """A TargetItem that also reports left clicks."""
+
+    sigClicked = Signal(object)
+
+    def mouseClickEvent(self, ev):
+        super().mouseClickEvent(ev)
+        if ev.button() == Qt.MouseButton.LeftButton:
+            ev.accept()
+            self.sigClicked.emit(self)
+
+
+class _ModelItems:
+    """One model's centre marker, radius circle and radius handle."""
+
+    def __init__(self, plot: pg.PlotItem, name: str, colour, editable: bool):
+        self.name = name
+        self.centre = _Marker(size=14, symbol="o", movable=editable, pen=pg.mkPen("w", width=2),
+                              brush=(*colour, 255), hoverPen=pg.mkPen((255, 255, 0), width=3),
+                              hoverBrush=(*colour, 255), label=name,
+                              labelOpts={"offset": (10, -10), "color": (240, 240, 245), "anchor": (0, 1)})
+        self.circle = pg.PlotCurveItem(pen=pg.mkPen((*colour, 255), width=2))
+        self.handle = _Marker(size=10, symbol="s", movable=editable, pen=pg.mkPen("w", width=1),
+                              brush=(*colour, 200), hoverBrush=(255, 255, 0, 255))
+        self.handle.setVisible(editable)
+        for item in (self.circle, self.centre, self.handle):
+            plot.addItem(item)
+
+    def remove(self, plot: pg.PlotItem) -> None:
+        for item in (self.circle, self.centre, self.handle):
+            plot.removeItem(item)
+
+    def place(self, position: np.ndarray, radius: float, automatic: bool, selected: bool) -> None:
+        angles = np.linspace(0.0, 2 * np.pi, 97)
+        self.circle.setData(position[0] + radius * np.cos(angles), position[1] + radius * np.sin(angles))
+        pen = self.circle.opts["pen"]
+        pen.setStyle(Qt.PenStyle.DashLine if automatic else Qt.PenStyle.SolidLine)
+        pen.setWidthF(3.0 if selected else 1.5)
+        self.circle.setPen(pen)
+        if not self.centre.moving:
+            self.centre.setPos(*position)
+        if not self.handle.moving:
+            self.handle.setPos(*_handle_position(position, radius))
+
+
+class SelectionEditor(QWidget):
+    """Drag a model to move it, drag the square on its circle to set its radius, "Auto radius" to
+    give it back to the nearest-neighbour rule; each drag is previewed live and pushed as one
+    command on release. `editable=False` shows the same space read-only (performance tab).
+    clicked(x, y) / double_clicked(x, y): the user clicked that point of the space."""
+
+    clicked = Signal(float, float)
+    double_clicked = Signal(float, float)
+
+    def __init__(self, context: ProjectContext, editable: bool = True, parent=None):
+        super().__init__(parent)
+        self.context, self.editable = context, editable
+        self.items: list[_ModelItems] = []
+        self.selected: str | None = None
+        self.space: SelectionSpace | None = None
+        self._press = None  # (name, "position" | "radius", value at the press) during a drag
+        self._placing = False
+        self._point: tuple[float, float] | None = None
+
+        self.plot = pg.PlotWidget(background=(30, 32, 38))
+        self.plot.setMenuEnabled(False)
+        self.plot.setMouseEnabled(False, False)
+        self.plot.hideButtons()
+        self.plot.setAspectLocked(True)
+        self.plot.setRange(xRange=(-1, 1), yRange=(-1, 1), padding=0.02)
+        self.plot.setLabel("bottom", "s_x (left hand x)")
+        self.plot.setLabel("left", "s_y (left hand y)")
+        self.image = pg.ImageItem(axisOrder="row-major")
+        self.plot.addItem(self.image)
+        self.point = pg.ScatterPlotItem(size=14, brush=POINT_COLOR, pen=pg.mkPen("w", width=2))
+        self.point.setZValue(20)
+        self.point.setVisible(False)
+        self.plot.addItem(self.point)
+        self.plot.scene().sigMouseClicked.connect(self._on_scene_clicked)
+
+        self.info = QLabel()
+        self.auto_button = QPushButton("Auto radius")
+        self.auto_button.setToolTip("Radius from the distance to the nearest other model")
+        self.auto_button.clicked.connect(self._on_auto_radius)
+        self.auto_button.setVisible(editable)
+        bar = QHBoxLayout()
+        bar.addWidget(self.info, 1)
+        bar.addWidget(self.auto_button)
+        layout = QVBoxLayout(self)
+        layout.addWidget(self.plot, 1)
+        layout.addLayout(bar)
+
+        context.project_opened.connect(self.refresh)
+        context.project_changed.connect(self.refresh)
+        if context.project is not None:
+            self.refresh()
+
+    # --- public --------------------------------------------------------------------------------
+
+    def set_point(self, s: Sequence[float] | None) -> None:
+        """Show the current control point s (2,) as a blue dot (redrawn only when it moved); None hides it."""
+        point = None if s is None else (float(s[0]), float(s[1]))
+        if point != self._point:
+            self._point = point
+            self.point.setVisible(point is not None)
+            if point is not None:
+                self.point.setData([point[0]], [point[1]])
+
+    def refresh(self, *args) -> None:
+        """Redraw from the project's models (positions, radii, basis) and their Eq. 9 field."""
+        project = self.context.project
+        specs = project.action_models
+        if [i.name for i in self.items] != [s.name for s in specs]:
+            for item in self.items:
+                item.remove(self.plot.getPlotItem())
+            self.items = [self._add(spec.name, k) for k, spec in enumerate(specs)]
+            if self.selected not in [s.name for s in specs]:
+                self.selected = specs[0].name if specs else None
+        self.image.setVisible(bool(specs))
+        if not specs:
+            self.space = None
+            self.info.setText("No action models")
+            return
+        positions = np.array([spec.position for spec in specs], dtype=float)
+        radii = [None if spec.radius == "auto" else float(spec.radius) for spec in specs]
+        self.space = SelectionSpace(positions, radii, project.performance.selection_basis)
+        self.image.setImage(field_image(self.space), levels=(0, 255))
+        self.image.setRect(QRectF(-1.0, -1.0, 2.0, 2.0))
+        self._placing = True
+        try:
+            for item, spec, position, radius in zip(self.items, specs, positions, self.space.radii):
+                item.place(position, float(radius), spec.radius == "auto", spec.name == self.selected)
+        finally:
+            self._placing = False
+        self._show_info()
+
+    # --- internals -----------------------------------------------------------------------------
+
+    def _add(self, name: str, k: int) -> _ModelItems:
+        item = _ModelItems(self.plot.getPlotItem(), name, _colour(k), self.editable)
+        item.centre.sigPositionChanged.connect(lambda _, n=name: self._on_moved(n, "position"))
+        item.handle.sigPositionChanged.connect(lambda _, n=name: self._on_moved(n, "radius"))
+        item.centre.sigPositionChangeFinished.connect(lambda _: self._on_released())
+        item.handle.sigPositionChangeFinished.connect(lambda _: self._on_released())
+        item.centre.sigClicked.connect(lambda _, n=name: self._select(n))
+        return item
+
+    def _item(self, name: str) -> _ModelItems:
+        return next(i for i in self.items if i.name == name)
+
+    def _select(self, name: str) -> None:
+        self.selected = name
+        self.refresh()
+
+    def _show_info(self) -> None:
+        if self.selected is None:
+            return
+        spec = self.context.project.action_model(self.selected)
+        k = [s.name for s in self.context.project.action_models].index(self.selected)
+        radius = self.space.radii[k]
+        kind = "auto" if spec.radius == "auto" else "set"
+        self.info.setText(f"{spec.name}: s = ({spec.position[0]:+.2f}, {spec.position[1]:+.2f}), "
+                          f"r = {radius:.2f} ({kind}) · basis {self.space.basis}")
+        self.auto_button.setEnabled(spec.radius != "auto")
+
+    def _on_moved(self, name: str, what: str) -> None:
+        """A marker moved: during a user drag, preview through the project mutator."""
+        if self._placing:
+            return
+        project, item = self.context.project, self._item(name)
+        spec = project.action_model(name)
+        if self._press is None:
+            self._press = (name, what, spec.position if what == "position" else spec.radius)
+            self.selected = name
+        centre = np.array([item.centre.pos().x(), item.centre.pos().y()])
+        try:
+            if what == "position":
+                x, y = np.round(np.clip(centre, -1.0, 1.0), 3)
+                project.set_selection_position(name, float(x), float(y))
+            else:
+                handle = np.array([item.handle.pos().x(), item.handle.pos().y()])
+                radius = round(float(np.clip(np.linalg.norm(handle - np.array(spec.position)), MIN_RADIUS,
+                                             MAX_RADIUS)), 3)
+                project.set_selection_radius(name, radius)
+        except ProjectError as error:
+            self.info.setText(f"Refused: {error}")
+
+    def _on_released(self) -> None:
+        if self._press is None:
+            return
+        (name, what, old), self._press = self._press, None
+        project = self.context.project
+        spec = project.action_model(name)
+        if what == "position" and spec.position != old:
+            self.context.push(commands.set_selection_position(project, name, *spec.position, old=old))
+        elif what == "radius" and spec.radius != old:
+            self.context.push(commands.set_selection_radius(project, name, spec.radius, old=old))
+        self.refresh()
+
+    def _on_auto_radius(self) -> None:
+        if self.selected is not None:
+            command = commands.set_selection_radius(self.context.project, self.selected, "auto")
+            command.merge_id = None  # a click is its own step, not the continuation of a radius drag
+            self.context.push(command)
+
+
+    def _on_scene_clicked(self, event) -> None:
+        if event.button() != Qt.MouseButton.LeftButton:
+            return
+        view = self.plot.getPlotItem().getViewBox()
+        if not view.sceneBoundingRect().contains(event.scenePos()):
+            return
+        point = view.mapSceneToView(event.scenePos())
+        x, y = float(np.clip(point.x(), -1.0, 1.0)), float(np.clip(point.y(), -1.0, 1.0))
+        (self.double_clicked if event.double() else self.clicked).emit(x, y)
