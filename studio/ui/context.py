@@ -1,26 +1,46 @@
-"""The open project shared by every tab: the document, its undo stack and its built models."""
+"""The open project shared by every tab: the document, its undo stack, its built models, the motion
+being looked at and the playhead."""
 from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 from PySide6.QtCore import QObject, QTimer, Signal
 
-from studio.project import Project, load_project
-from studio.project.commands import Command
+from studio.model.character import Character
+from studio.model.pca import ModelError
+from studio.motion import bvh
+from studio.motion.motion import Motion
+from studio.project import Project, ProjectError, load_project, save_project
+from studio.project.autosave import discard_autosave
 from studio.project.build import BuiltProject
+from studio.project.commands import Command
+from studio.project.importing import project_character, relocated_paths
+
+from .undo import QtUndoStack
 
 
 class ProjectContext(QObject):
     """Tabs take a context in their constructor and follow its signals; edits go through `push`.
 
-    project_opened: a (different) project is now open. built_changed: the models were rebuilt
-    (`built` is the new BuiltProject). build_failed(message): the last rebuild failed; `built`
-    keeps the last good models.
+    project_opened: a (different) project is now open (history cleared, no motion selected).
+    built_changed: the models were rebuilt (`built` is the new BuiltProject).
+    build_failed(message): the last build failed; `built` keeps the last good models (None when the
+    project never built, e.g. a new one).
+    project_changed: the document was edited (any mutator, also previews of a drag).
+    edit_failed(message): a pushed command was refused; the document is as it was.
+    motion_selected(id or None), frame_changed(frame): the motion shown and the playhead.
+    message(text): a line for the status bar.
     """
 
     project_opened = Signal()
     built_changed = Signal()
     build_failed = Signal(str)
+    project_changed = Signal()
+    edit_failed = Signal(str)
+    motion_selected = Signal(object)
+    frame_changed = Signal(int)
+    message = Signal(str)
 
     REBUILD_DELAY_MS = 300
 
@@ -28,22 +48,131 @@ class ProjectContext(QObject):
         super().__init__(parent)
         self.project: Project | None = None
         self.built: BuiltProject | None = None
+        self.undo = QtUndoStack(self)
+        self.current_motion: str | None = None
+        self.frame = 0
+        self._character: Character | None = None
+        self._motions: dict[Path, tuple[float, Motion]] = {}
+        self._positions: tuple = (None, None, None)
         self._rebuild_timer = QTimer(self, singleShot=True, interval=self.REBUILD_DELAY_MS)
         self._rebuild_timer.timeout.connect(self.rebuild)
 
-    def open(self, path: Path) -> None:
-        """Load and build the project at `path`; raises ValueError/OSError and keeps the old one."""
-        project = load_project(path)
-        built = project.build()
-        self._disconnect()
-        self.project, self.built = project, built
-        project.changed.connect(self.schedule_rebuild)
-        self.project_opened.emit()
-        self.built_changed.emit()
+    # --- the document ---------------------------------------------------------------------------
 
-    def push(self, command: Command) -> None:
-        """Apply an edit (it will be undoable once the undo wrapper lands)."""
-        command.redo()
+    def open(self, path: Path) -> None:
+        """Load the project at `path` and build it; raises ProjectError (naming the file and field)
+        and keeps the old one. A project that loads but does not build opens, with build_failed."""
+        self.set_project(load_project(path))
+
+    def set_project(self, project: Project, modified: bool = False) -> None:
+        """Make ``project`` the open one (``modified``: it differs from its file, e.g. recovered)."""
+        if self.project is not None:
+            self.project.changed.disconnect(self._on_changed)
+            self.project.motion_renamed.disconnect(self._on_renamed)
+        self._rebuild_timer.stop()
+        self.undo.clear()  # while the old project is open: its clean change is about it
+        self.project, self.built, self._character = project, None, None
+        self.current_motion, self.frame = None, 0
+        project.changed.connect(self._on_changed)
+        project.motion_renamed.connect(self._on_renamed)
+        if modified:
+            self.undo.mark_modified()
+        self.project_opened.emit()
+        self.rebuild()
+
+    def new(self, folder: Path) -> None:
+        """Create an empty project (its project.json) in ``folder`` and open it."""
+        project = Project()
+        save_project(project, folder)
+        self.set_project(project)
+
+    def save(self) -> Path:
+        """Write project.json (atomically) and drop the autosave; raises ProjectError."""
+        file = save_project(self.project)
+        self.undo.set_clean()
+        discard_autosave(self.project.folder)
+        return file
+
+    def save_as(self, folder: Path) -> Path:
+        """Save into another folder, with every file path rewritten to stay relative to it."""
+        project, old_folder = self.project, self.project.folder
+        old = project.character.skeleton, {clip.id: clip.path for clip in project.motions}
+        new = relocated_paths(project, Path(folder).absolute())
+        self._set_paths(*new)
+        try:
+            file = save_project(project, folder)
+        except (ProjectError, OSError):
+            self._set_paths(*old)
+            project.folder = old_folder
+            raise
+        self.undo.set_clean()
+        return file
+
+    def _set_paths(self, skeleton: str | None, paths: dict[str, str]) -> None:
+        self.project.set_skeleton(skeleton)
+        for motion_id, path in paths.items():
+            self.project.set_motion_path(motion_id, path)
+
+    def push(self, command: Command) -> bool:
+        """Apply an edit and record it for undo. A refused edit (ProjectError) changes nothing, emits
+        edit_failed with the reason and returns False."""
+        try:
+            self.undo.push(command)
+        except ProjectError as error:
+            self.edit_failed.emit(str(error))
+            return False
+        return True
+
+    # --- what is looked at ----------------------------------------------------------------------
+
+    @property
+    def character(self) -> Character | None:
+        """The built character, or (before a first build) the one the project's files give; None
+        when there is none yet or it cannot be read."""
+        if self.built is not None:
+            return self.built.character
+        if self._character is None and self.project is not None:
+            try:
+                self._character = project_character(self.project)
+            except (ModelError, OSError):
+                return None
+        return self._character
+
+    def motion(self, motion_id: str) -> Motion:
+        """The motion file of clip ``motion_id``, read once (again when the file changes); raises BVHError."""
+        path = self.project.motion_path(motion_id)
+        mtime = path.stat().st_mtime if path.exists() else -1.0
+        cached = self._motions.get(path)
+        if cached is None or cached[0] != mtime:
+            self._motions[path] = (mtime, bvh.load(path))
+        return self._motions[path][1]
+
+    def positions(self, motion_id: str) -> np.ndarray:
+        """(F, J, 3) world joint positions in metres, y up, of every frame of the clip's file (the
+        character's forward kinematics); raises BVHError. Kept for the last motion asked."""
+        motion, character = self.motion(motion_id), self.character
+        cached_motion, cached_character, positions = self._positions
+        if cached_motion is not motion or cached_character is not character:
+            positions = character.transforms(motion, np.arange(motion.num_frames))[0]
+            self._positions = (motion, character, positions)
+        return positions
+
+    def select_motion(self, motion_id: str | None) -> None:
+        """Show clip ``motion_id`` (None: none); the playhead goes to its key frame or trim start."""
+        if motion_id is not None:
+            clip = self.project.motion(motion_id)
+            self.frame = clip.trim[0] if clip.key_frame is None else clip.key_frame
+        self.current_motion = motion_id
+        self.motion_selected.emit(motion_id)
+        self.frame_changed.emit(self.frame)
+
+    def set_frame(self, frame: int) -> None:
+        frame = int(frame)
+        if frame != self.frame:
+            self.frame = frame
+            self.frame_changed.emit(frame)
+
+    # --- building -------------------------------------------------------------------------------
 
     def schedule_rebuild(self, *args) -> None:
         """Rebuild the models shortly after the last of a burst of edits."""
@@ -57,6 +186,13 @@ class ProjectContext(QObject):
             return
         self.built_changed.emit()
 
-    def _disconnect(self) -> None:
-        if self.project is not None:
-            self.project.changed.disconnect(self.schedule_rebuild)
+    def _on_changed(self) -> None:
+        self._character = None
+        if self.current_motion is not None and self.current_motion not in {c.id for c in self.project.motions}:
+            self.select_motion(None)
+        self.project_changed.emit()
+        self.schedule_rebuild()
+
+    def _on_renamed(self, old: str, new: str) -> None:
+        if self.current_motion == old:
+            self.current_motion = new

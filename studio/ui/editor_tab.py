@@ -1,0 +1,98 @@
+"""The motion editor tab: the 3D viewport over the timeline of the selected motion."""
+from __future__ import annotations
+
+import numpy as np
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QSplitter, QVBoxLayout, QWidget
+
+from studio.model.character import Character, local_frame
+from studio.motion.bvh import BVHError
+
+from .context import ProjectContext
+from .timeline import TimelineView
+from .viewport import SkeletonView, StickFigure
+
+
+def joints_above(parents: np.ndarray, joint: int) -> list[int]:
+    """The chain of joints above ``joint`` (its parent up to the root): hidden in stick figures."""
+    chain, j = [], int(parents[joint])
+    while j >= 0:
+        chain.append(j)
+        j = int(parents[j])
+    return chain
+
+
+class EditorTab(QWidget):
+    """Shows the selected motion at the playhead (FK of its BVH frame, metres), the example's local
+    frame (base-foot origin and body orientation arrow) and follows the pelvis; with no motion
+    selected, the pose model's average pose."""
+
+    def __init__(self, context: ProjectContext, parent: QWidget | None = None):
+        super().__init__(parent)
+        self.context = context
+        self.view = SkeletonView()
+        self.timeline = TimelineView(context)
+        splitter = QSplitter(Qt.Orientation.Vertical)
+        splitter.addWidget(self.view)
+        splitter.addWidget(self.timeline)
+        splitter.setStretchFactor(0, 3)
+        splitter.setStretchFactor(1, 1)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.addWidget(splitter)
+        self.figure: StickFigure | None = None
+        self._figure_character: Character | None = None
+        for signal in (context.project_opened, context.built_changed, context.motion_selected,
+                       context.frame_changed, context.project_changed):
+            signal.connect(self.refresh)
+
+    def refresh(self, *_) -> None:
+        character = self.context.character
+        self._ensure_figure(character)
+        if character is None:
+            self.view.frame_marker.setVisible(False)
+            return
+        motion_id = self.context.current_motion
+        if motion_id is None:
+            self.view.frame_marker.setVisible(False)
+            built = self.context.built
+            self.figure.set_visible(built is not None)
+            if built is not None:
+                self.figure.set_pose(built.pose.synthesize(np.zeros(built.pose.k)).global_positions)
+            return
+        try:
+            positions = self.context.positions(motion_id)
+            motion = self.context.motion(motion_id)
+        except (BVHError, OSError) as error:
+            self.figure.set_visible(False)
+            self.context.message.emit(str(error))
+            return
+        frame = min(max(self.context.frame, 0), len(positions) - 1)
+        self.figure.set_visible(True)
+        self.figure.set_pose(positions[frame])
+        clip = self.context.project.motion(motion_id)
+        start = frame if self._is_pose_example(motion_id, frame) else clip.trim[0]
+        yaw = None if clip.orientation == "auto" else float(clip.orientation)
+        local = local_frame(character, motion, start, clip.base_foot, yaw)
+        self.view.show_frame(local.origin, local.yaw)
+        self.view.follow(positions[frame, character.roles["pelvis"]])
+
+    def _is_pose_example(self, motion_id: str, frame: int) -> bool:
+        return any(e.motion == motion_id and e.frame == frame for e in self.context.project.pose_model.examples)
+
+    def _ensure_figure(self, character: Character | None) -> None:
+        """One stick figure for the character's skeleton (a new one when the skeleton changes)."""
+        same = (self._figure_character is not None and character is not None
+                and np.array_equal(self._figure_character.skeleton.parents, character.skeleton.parents)
+                and self._figure_character.roles.index == character.roles.index)
+        if same:
+            self._figure_character = character
+            return
+        if self.figure is not None:
+            self.view.removeItem(self.figure.bones)
+            self.view.removeItem(self.figure.joints)
+            self.figure = None
+        self._figure_character = character
+        if character is not None:
+            parents = character.skeleton.parents
+            self.figure = self.view.add_figure(parents, hidden=joints_above(parents, character.roles["pelvis"]))

@@ -1,0 +1,231 @@
+"""The timeline of the selected motion: body speed over frames, the playhead, the key-pose mark, the
+trim range and the pose examples; play/pause and scrub. Every mark drag is previewed live through
+the project's mutator and pushed as one undoable command on release."""
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import QElapsedTimer, QSignalBlocker, Qt, QTimer
+from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSpinBox, QStyle, QVBoxLayout, QWidget
+
+from studio.project import ProjectError, commands
+
+from .context import ProjectContext
+
+PLAYHEAD_PEN = pg.mkPen((255, 200, 60), width=2)
+KEY_PEN = pg.mkPen((235, 70, 70), width=3)
+TRIM_BRUSH = pg.mkBrush(90, 150, 230, 45)
+TRIM_PEN = pg.mkPen((90, 150, 230), width=2)
+_UNSET = object()
+
+
+class MarkDrag:
+    """One draggable mark: `moved(value)` previews through ``preview`` (the first move remembers the
+    value at the press), `finished()` pushes ``command(new, old)`` once if the value changed."""
+
+    def __init__(self, context: ProjectContext, read: Callable[[], Any], preview: Callable[[Any], None],
+                 command: Callable[[Any, Any], commands.Command]):
+        self.context, self.read, self.preview, self.command = context, read, preview, command
+        self.old = _UNSET
+
+    def moved(self, value: Any) -> None:
+        if self.old is _UNSET:
+            self.old = self.read()
+        try:
+            self.preview(value)
+        except ProjectError as error:
+            self.context.edit_failed.emit(str(error))
+
+    def finished(self) -> None:
+        old, self.old = self.old, _UNSET
+        if old is not _UNSET and self.read() != old:
+            self.context.push(self.command(self.read(), old))
+
+
+class TimelineView(QWidget):
+    """Shows the context's current motion; the playhead is `context.frame`."""
+
+    def __init__(self, context: ProjectContext, parent: QWidget | None = None):
+        super().__init__(parent)
+        self.context = context
+        self.plot = pg.PlotWidget()
+        self.plot.setMouseEnabled(x=True, y=False)
+        self.plot.setLabel("bottom", "frame")
+        self.plot.setLabel("left", "body speed", units="m/s")
+        self.plot.showGrid(x=True, y=False, alpha=0.25)
+        self.plot.setMenuEnabled(False)
+        self.curve = self.plot.plot(pen=pg.mkPen((170, 180, 200), width=1.5))
+        self.trim = pg.LinearRegionItem(brush=TRIM_BRUSH, pen=TRIM_PEN)
+        self.trim.setZValue(-10)
+        self.key = pg.InfiniteLine(movable=True, pen=KEY_PEN, label="key pose",
+                                   labelOpts={"position": 0.92, "color": (235, 70, 70)})
+        self.playhead = pg.InfiniteLine(movable=True, pen=PLAYHEAD_PEN)
+        self.poses = pg.ScatterPlotItem(symbol="t", size=11, brush=pg.mkBrush(120, 220, 140), pen=None)
+        for item in (self.trim, self.poses, self.key, self.playhead):
+            self.plot.addItem(item)
+
+        self.play_button = QPushButton()
+        self.play_button.setCheckable(True)
+        self.play_button.setToolTip("Play / pause the trim range")
+        self.frame_box = QSpinBox()
+        self.frame_box.setPrefix("frame ")
+        self.time_label = QLabel()
+        self.key_button = QPushButton("Key pose here")
+        self.key_button.setToolTip("Set the primary key pose to the playhead's frame")
+        row = QHBoxLayout()
+        for widget in (self.play_button, self.frame_box, self.time_label):
+            row.addWidget(widget)
+        row.addStretch(1)
+        row.addWidget(self.key_button)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.addLayout(row)
+        layout.addWidget(self.plot, 1)
+
+        self.key_drag = MarkDrag(context, self._key_frame, self._preview_key,
+                                 lambda new, old: commands.set_key_frame(context.project, self.motion_id, new, old=old))
+        self.trim_drag = MarkDrag(context, self._trim, self._preview_trim,
+                                  lambda new, old: commands.set_trim(context.project, self.motion_id, *new, old=old))
+        self.key.sigPositionChanged.connect(lambda line: self.key_drag.moved(self._snap(line.value())))
+        self.key.sigPositionChangeFinished.connect(lambda line: self.key_drag.finished())
+        self.trim.sigRegionChanged.connect(lambda region: self.trim_drag.moved(self._snap_trim(region.getRegion())))
+        self.trim.sigRegionChangeFinished.connect(lambda region: self.trim_drag.finished())
+        self.playhead.sigPositionChanged.connect(lambda line: context.set_frame(self._clamp_frame(line.value())))
+        self.plot.scene().sigMouseClicked.connect(self._on_clicked)
+        self.frame_box.valueChanged.connect(context.set_frame)
+        self.play_button.toggled.connect(self.set_playing)
+        self.key_button.clicked.connect(self._on_key_here)
+
+        self._clock = QElapsedTimer()
+        self._play_from = 0
+        self._timer = QTimer(self, interval=15)
+        self._timer.timeout.connect(self._on_tick)
+        context.motion_selected.connect(self._on_motion_selected)
+        context.frame_changed.connect(self._on_frame_changed)
+        context.project_changed.connect(self._refresh_marks)
+        context.project_opened.connect(lambda: self._on_motion_selected(None))
+        self._on_motion_selected(None)
+
+    @property
+    def motion_id(self) -> str | None:
+        return self.context.current_motion
+
+    # --- playback -------------------------------------------------------------------------------
+
+    def set_playing(self, playing: bool) -> None:
+        """Play the trim range in a loop from the playhead, at the file's frame time."""
+        playing = playing and self.motion_id is not None
+        with QSignalBlocker(self.play_button):
+            self.play_button.setChecked(playing)
+        icon = QStyle.StandardPixmap.SP_MediaPause if playing else QStyle.StandardPixmap.SP_MediaPlay
+        self.play_button.setIcon(self.style().standardIcon(icon))
+        if playing:
+            self._play_from = self.context.frame
+            self._clock.start()
+            self._timer.start()
+        else:
+            self._timer.stop()
+
+    @property
+    def playing(self) -> bool:
+        return self._timer.isActive()
+
+    def _on_tick(self) -> None:
+        start, stop = self._trim()
+        frame_time = self.context.motion(self.motion_id).frame_time
+        steps = int(self._clock.elapsed() / 1000.0 / frame_time)
+        offset = min(max(self._play_from, start), stop - 1) - start
+        self.context.set_frame(start + (offset + steps) % (stop - start))
+
+    # --- model -> widgets -----------------------------------------------------------------------
+
+    def _on_motion_selected(self, motion_id: str | None) -> None:
+        self.set_playing(False)
+        enabled = motion_id is not None and self.context.character is not None
+        for widget in (self.plot, self.play_button, self.frame_box, self.key_button):
+            widget.setEnabled(enabled)
+        if not enabled:
+            self.curve.setData([], [])
+            for item in (self.trim, self.key, self.playhead, self.poses):
+                item.setVisible(False)
+            return
+        positions = self.context.positions(motion_id)
+        frame_time = self.context.motion(motion_id).frame_time
+        speed = np.linalg.norm(np.diff(positions, axis=0), axis=-1).mean(axis=1) / frame_time
+        frames = len(positions)
+        self.curve.setData(np.arange(1, frames), speed)
+        for item in (self.trim, self.playhead):
+            item.setVisible(True)
+        self.playhead.setBounds((0, frames - 1))
+        self.trim.setBounds((0, frames))
+        with QSignalBlocker(self.frame_box):
+            self.frame_box.setRange(0, frames - 1)
+        self.plot.setXRange(0, frames, padding=0.02)
+        self.plot.setYRange(0, max(float(speed.max(initial=0.0)), 0.5), padding=0.05)
+        self._refresh_marks()
+        self._on_frame_changed(self.context.frame)
+
+    def _refresh_marks(self) -> None:
+        if self.motion_id is None or not self.plot.isEnabled():
+            return
+        clip = self.context.project.motion(self.motion_id)
+        with QSignalBlocker(self.trim), QSignalBlocker(self.key):
+            self.trim.setRegion(clip.trim)
+            self.key.setVisible(clip.key_frame is not None)
+            if clip.key_frame is not None:
+                self.key.setBounds((clip.trim[0], clip.trim[1] - 1))
+                self.key.setValue(clip.key_frame)
+        frames = [e.frame for e in self.context.project.pose_model.examples if e.motion == self.motion_id]
+        top = self.plot.getViewBox().viewRange()[1][1]
+        self.poses.setData(frames, [0.93 * top] * len(frames))
+        self.poses.setVisible(bool(frames))
+
+    def _on_frame_changed(self, frame: int) -> None:
+        with QSignalBlocker(self.playhead), QSignalBlocker(self.frame_box):
+            self.playhead.setValue(frame)
+            self.frame_box.setValue(frame)
+        if self.motion_id is not None:
+            seconds = frame * self.context.motion(self.motion_id).frame_time
+            self.time_label.setText(f"{seconds:6.2f} s")
+
+    # --- widgets -> model -----------------------------------------------------------------------
+
+    def _key_frame(self) -> int | None:
+        return self.context.project.motion(self.motion_id).key_frame
+
+    def _trim(self) -> tuple[int, int]:
+        return self.context.project.motion(self.motion_id).trim
+
+    def _snap(self, x: float) -> int:
+        start, stop = self._trim()
+        return min(max(int(round(x)), start), stop - 1)
+
+    def _clamp_frame(self, x: float) -> int:
+        return min(max(int(round(x)), 0), len(self.context.positions(self.motion_id)) - 1)
+
+    def _snap_trim(self, region: tuple[float, float]) -> tuple[int, int]:
+        """The region as [start, stop) frames, kept around the key pose and the pose examples."""
+        frames = len(self.context.positions(self.motion_id))
+        marks = [e.frame for e in self.context.project.pose_model.examples if e.motion == self.motion_id]
+        marks += [] if self._key_frame() is None else [self._key_frame()]
+        start = min(max(int(round(region[0])), 0), min(marks, default=frames - 1))
+        stop = max(min(int(round(region[1])), frames), max(marks, default=start) + 1, start + 1)
+        return start, stop
+
+    def _preview_key(self, frame: int) -> None:
+        self.context.project.set_key_frame(self.motion_id, frame)
+
+    def _preview_trim(self, trim: tuple[int, int]) -> None:
+        self.context.project.set_trim(self.motion_id, *trim)
+
+    def _on_clicked(self, event) -> None:
+        if self.motion_id is None or event.button() != Qt.MouseButton.LeftButton:
+            return
+        point = self.plot.getViewBox().mapSceneToView(event.scenePos())
+        self.context.set_frame(self._clamp_frame(point.x()))
+
+    def _on_key_here(self) -> None:
+        self.context.push(commands.set_key_frame(self.context.project, self.motion_id, self._snap(self.context.frame)))
