@@ -1,5 +1,5 @@
 """A live performance without Qt: the per-tick loop, the mouse/slider fallback, the frame meter,
-recording a take to disk and replaying its controls.
+recording a take to disk, replaying its controls, and the guided calibration's captures.
 
 The GUI calls `PerformanceSession.step(dt)` at display rate: it drains the device (which reads on
 its own thread), feeds the hand driver, takes the controls (device, sliders or a take being
@@ -22,9 +22,11 @@ import numpy as np
 
 from studio.motion import bvh
 
+from .calibration import Calibration, calibrate_hand
 from .controller import ActionState, CharacterPose, Controller
 from .controls import Controls
-from .hands import HandFrame
+from .devices.replay import write_hand_stream
+from .hands import SIDES, HandFrame
 from .performer import HandDriver, Take
 
 Clock = Callable[[], float]
@@ -173,8 +175,9 @@ class TakeRecorder:
         self.frames.extend(frames)
 
     def save(self, project_folder: Path, stem: str, character) -> dict:
-        """Write `takes/<stem>.bvh` (the take on the character's skeleton) and
-        `takes/<stem>.controls.jsonl` into the project folder; returns the take record."""
+        """Write into the project folder `takes/<stem>.bvh` (the take on the character's skeleton),
+        `takes/<stem>.controls.jsonl` and, when a device drove it, `takes/<stem>.hands.jsonl` (the
+        hand frames as a studio hand stream, replayable by the replay device); the take record."""
         if not len(self.take):
             raise ValueError("nothing was recorded")
         folder = Path(project_folder) / TAKES
@@ -182,7 +185,7 @@ class TakeRecorder:
         motion_path, controls_path = folder / f"{stem}.bvh", folder / f"{stem}.controls.jsonl"
         bvh.save(self.take.to_motion(character), motion_path)
         write_controls_jsonl(controls_path, [(dt, c) for dt, c, _ in self.take.steps])
-        return {
+        record = {
             "file": f"{TAKES}/{motion_path.name}",
             "controls": f"{TAKES}/{controls_path.name}",
             "source": self.source,
@@ -192,6 +195,10 @@ class TakeRecorder:
             "frame_time": self.take.frame_time,
             "notes": "",
         }
+        if self.frames:
+            write_hand_stream(folder / f"{stem}.hands.jsonl", self.frames)
+            record["hands"] = f"{TAKES}/{stem}.hands.jsonl"
+        return record
 
 
 def write_controls_jsonl(path: str | Path, steps: Iterable[tuple[float, Controls]]) -> None:
@@ -228,6 +235,7 @@ class PerformanceSession:
         self.output: CharacterPose | None = None
         self.arrivals: list[float] = []  # inputs shown by the latest step, not yet painted
         self.hand_frames = 0
+        self.taps: list[Callable[[list[HandFrame]], None]] = []  # also given every drained batch
         self._key_cache: tuple | None = None
 
     @property
@@ -242,6 +250,9 @@ class PerformanceSession:
             arrival = getattr(frame, "arrival", math.nan)
             self.arrivals.append(arrival if math.isfinite(arrival) else self.clock())
         self.hand_frames += len(frames)
+        if frames:
+            for tap in self.taps:
+                tap(frames)
         self.arrivals.extend(self.manual.take_arrivals())
         controls = self._controls(dt)
         self.controls, self.output = controls, self.controller.step(controls, dt)
@@ -303,3 +314,74 @@ class PerformanceSession:
         """Replay a take's controls from the character's start."""
         self.reset()
         self.playback = ControlsPlayback(steps)
+
+
+CALIBRATION_STEPS = (
+    ("neutral", "Neutral hands", "Hold both hands relaxed above the device, where a performance starts.", 2.0),
+    ("reach", "Range of reach", "Move both hands over the whole range you will use: left and right, up and "
+     "down, forward and back.", 5.0),
+    ("relaxed", "Fingers relaxed", "Keep the hands still, the fingers relaxed and slightly bent.", 2.0),
+    ("bent", "Fingers bent", "Make fists: bend every finger as far as it goes.", 2.0),
+    ("extended", "Fingers extended", "Open the hands flat: stretch every finger out.", 2.0),
+)
+"""The guided calibration: (key, title, instruction, seconds of device time to capture)."""
+NEUTRAL_STEPS = ("neutral", "relaxed")
+"""Steps whose samples give the neutral palm position and the relaxed finger angles; the others
+are the sweep that gives the range and the bent / extended angles (calibrate_hand)."""
+
+
+class CalibrationCapture:
+    """The hand samples of each calibration step, captured for its duration in device time."""
+
+    def __init__(self, steps=CALIBRATION_STEPS) -> None:
+        self.steps = steps
+        self.samples = {key: {side: [] for side in SIDES} for key, *_ in steps}
+        self.spans = {key: 0.0 for key, *_ in steps}
+        self.current: str | None = None
+        self._start: float | None = None
+
+    def begin(self, key: str) -> None:
+        """Capture step `key` afresh from the next frame."""
+        self.samples[key] = {side: [] for side in SIDES}
+        self.spans[key], self.current, self._start = 0.0, key, None
+
+    def add(self, frames: Iterable[HandFrame]) -> bool:
+        """Add frames to the step being captured; True once its duration is full (capture stops)."""
+        if self.current is None:
+            return False
+        key = self.current
+        duration = self.duration(key)
+        for frame in frames:
+            self._start = frame.timestamp if self._start is None else self._start
+            self.spans[key] = frame.timestamp - self._start
+            for side in SIDES:
+                hand = frame.hand(side)
+                if hand is not None and hand.is_finite():
+                    self.samples[key][side].append(hand)
+            if self.spans[key] >= duration:
+                self.current = None
+                return True
+        return False
+
+    def duration(self, key: str) -> float:
+        return next(seconds for k, _, _, seconds in self.steps if k == key)
+
+    def done(self, key: str) -> bool:
+        return self.current != key and self.spans[key] >= self.duration(key)
+
+    def counts(self, key: str) -> dict[str, int]:
+        return {side: len(self.samples[key][side]) for side in SIDES}
+
+    def calibration(self, base: Calibration) -> tuple[Calibration, list[str]]:
+        """The measured calibration (calibrate_hand per side), and notes: a hand not seen in the
+        neutral or the sweep steps keeps its `base` calibration."""
+        hands, notes = {}, []
+        for side in SIDES:
+            neutral = [h for key in NEUTRAL_STEPS for h in self.samples[key][side]]
+            sweep = [h for key, *_ in self.steps if key not in NEUTRAL_STEPS for h in self.samples[key][side]]
+            if neutral and sweep:
+                hands[side] = calibrate_hand(neutral, sweep, side)
+            else:
+                hands[side] = base.hand(side)
+                notes.append(f"the {side} hand was not seen: its calibration is kept")
+        return Calibration(**hands), notes

@@ -1,0 +1,166 @@
+"""The performance tab under Xvfb: sliders, the selection space, a replayed recording, takes, a
+device that goes away."""
+from __future__ import annotations
+
+import json
+import shutil
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPointF, Qt
+
+from studio.motion import bvh
+from studio.runtime.controller import ActionState
+from studio.runtime.session import TickClock
+from studio.ui.context import ProjectContext
+from studio.ui.performance_tab import PerformanceTab
+
+HANDS = "hands/leapjs-playback"
+
+
+class FakeClock:
+    def __init__(self):
+        self.now = 1000.0
+
+    def __call__(self):
+        return self.now
+
+
+@pytest.fixture
+def project_copy(small_project, tmp_path):
+    """The small project copied to a folder of the same depth (its motion paths are relative)."""
+    shutil.copytree(small_project, tmp_path, dirs_exist_ok=True)
+    return tmp_path
+
+
+@pytest.fixture
+def tab(qtbot, project_copy):
+    context = ProjectContext()
+    context.open(project_copy)
+    tab = PerformanceTab(context)
+    qtbot.addWidget(tab)
+    tab.resize(1100, 760)
+    tab.show()
+    qtbot.waitExposed(tab)
+    yield tab
+    tab.devices.stop()
+
+
+def manual_ticks(tab, dt=1 / 60):
+    """Stop the timer; return a function that runs n ticks of exactly dt seconds."""
+    tab.timer.stop()
+    clock = FakeClock()
+    tab.ticks = TickClock(clock)
+    tab.ticks.tick()
+
+    def run(n):
+        for _ in range(n):
+            clock.now += dt
+            tab.tick()
+        return tab.session.output
+
+    return run
+
+
+def test_a_theta_slider_moves_the_character_and_its_monitor(tab):
+    run = manual_ticks(tab)
+    before = run(1).global_positions.copy()
+    tab.sliders.theta[0].setValue(80)  # as the user drags it: valueChanged -> θ1 = 0.8
+    after = run(3).global_positions
+    assert tab.session.controls.theta[0] == pytest.approx(0.8)
+    assert np.linalg.norm(after - before, axis=-1).max() > 0.05  # some joint moved more than 5 cm
+    np.testing.assert_allclose(tab.figure.positions, after)  # and the figure shows it
+    assert tab.monitors.theta.values[0] == pytest.approx(0.8)
+    assert tab.key_figure.bones.visible()  # idle: the red key pose is shown
+
+
+def test_a_double_click_in_the_selection_space_executes_the_action(tab, qtbot):
+    run = manual_ticks(tab)
+    run(1)
+    plot = tab.selection.plot
+    jab = tab.session.controller.selection.positions[0]
+    scene = plot.getPlotItem().vb.mapViewToScene(QPointF(*jab))
+    pos = plot.mapFromScene(scene)
+    # a real double-click: press, release, double-click, release (QTest's mouseDClick sends only the third)
+    qtbot.mouseClick(plot.viewport(), Qt.MouseButton.LeftButton, pos=pos)
+    qtbot.mouseDClick(plot.viewport(), Qt.MouseButton.LeftButton, pos=pos)
+    qtbot.mouseRelease(plot.viewport(), Qt.MouseButton.LeftButton, pos=pos)
+    states, times, key_shown = [], [], []
+    for _ in range(300):
+        out = run(1)
+        states.append(out.state)
+        times.append(out.t if out.action else 0.0)
+        key_shown.append(tab.key_figure.bones.visible())
+        if out.state is ActionState.IDLE:
+            break
+    assert tab.session.manual.s == pytest.approx(jab, abs=0.03)
+    assert out.selected == "jab"
+    assert states[0] is ActionState.EXECUTING and ActionState.PAST_NO_RETURN in states
+    assert states[-1] is ActionState.IDLE and max(times) == 1.0
+    assert key_shown[-1] and not any(key_shown[:-1])  # the red key pose only while idle
+
+
+def test_a_replayed_recording_drives_the_character_and_the_monitors(tab, qtbot, data_dir):
+    first = tab.session.output.global_positions.copy()
+    tab.devices.select("Replay a recording", str(data_dir / HANDS / "three-claps.json"))
+    assert tab.devices.start()
+    assert not tab.sliders.isEnabled()
+    qtbot.waitUntil(lambda: tab.session.hand_frames > 150, timeout=4000)  # about 1.5 s of the 3.7 s claps
+    qtbot.wait(100)
+    assert np.abs(tab.session.controls.theta).max() > 0.1
+    assert np.abs(tab.monitors.theta.values).max() > 0.1
+    assert np.linalg.norm(tab.figure.positions - first, axis=-1).max() > 0.02
+    assert "connected" in tab.devices.status.text() and "L✓ R✓" in tab.devices.status.text()
+    summary = tab.meter.summary()
+    assert summary["paints"] > 20 and summary["inputs"] > 100  # device frames carried to paints
+    assert 0 < summary["latency_p50_ms"] < 500
+    assert "fps" in tab.monitors.rate.text()
+
+
+def test_record_stop_export_and_undo(tab, qtbot, tmp_path):
+    run = manual_ticks(tab, dt=1 / 50)
+    tab.sliders.theta[1].setValue(-60)
+    qtbot.mouseClick(tab.takes.record, Qt.MouseButton.LeftButton)
+    assert tab.recording
+    run(75)
+    qtbot.mouseClick(tab.takes.record, Qt.MouseButton.LeftButton)
+    assert not tab.recording
+    project = tab.context.project
+    [record] = project.performance.takes
+    assert record["file"] == "takes/take-001.bvh" and record["frames"] == 75
+    assert tab.takes.takes.count() == 1
+    exported = tmp_path / "exported.bvh"
+    tab.export_take(0, exported)
+    motion = bvh.load(exported)
+    assert motion.num_frames == 75 and motion.frame_time == pytest.approx(1 / 50)
+    assert motion.skeleton.names == tab.context.built.character.skeleton.names
+    tab.replay_take(0)
+    out = run(5)
+    assert tab.session.playback is not None and tab.session.controls.theta[1] == pytest.approx(-0.6)
+    tab.context.undo.undo()
+    assert project.performance.takes == [] and tab.takes.takes.count() == 0
+
+
+def _jsonl_with_malformed_lines(data_dir, path):
+    frames = json.loads((data_dir / HANDS / "wave.json").read_text())["frames"]
+    lines = [json.dumps(f) for f in frames]
+    for i, bad in zip((10, 40, 70), ("{not json", "[]", '{"foo": 1}')):
+        lines.insert(i, bad)
+    path.write_text("\n".join(lines) + "\n")
+    return len(frames)
+
+
+def test_a_device_that_goes_away_holds_the_pose_and_says_so(tab, qtbot, data_dir, tmp_path):
+    stream = tmp_path / "wave-with-garbage.jsonl"
+    frames = _jsonl_with_malformed_lines(data_dir, stream)
+    tab.devices.select("Replay a recording", str(stream))
+    assert tab.devices.start()
+    device = tab.devices.device
+    qtbot.waitUntil(lambda: device.status == "disconnected", timeout=3000)  # the 0.95 s wave ended
+    qtbot.waitUntil(lambda: "disconnected" in tab.devices.status.text(), timeout=1000)
+    assert tab.session.hand_frames == frames
+    assert "3 malformed" in tab.devices.status.text()
+    held = tab.figure.positions.copy()
+    qtbot.wait(200)
+    np.testing.assert_allclose(tab.figure.positions, held)  # the pose holds at the last input
+    assert tab.session.output.state is ActionState.IDLE
