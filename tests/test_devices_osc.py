@@ -131,12 +131,14 @@ def test_partial_updates_bad_and_foreign_messages(device):
     assert wait_for(lambda: device.stats.messages == len(sends))
     frames = device.drain()
     stats = device.stats
-    assert (stats.frames, stats.malformed, stats.skipped, stats.bad_hands, stats.nan_hands) == (4, 4, 1, 1, 1)
+    counts = (stats.frames, stats.malformed, stats.skipped, stats.bad_hands, stats.nan_hands)
+    assert counts == (4, 4, 1, 1, 1)
     assert len(frames) == 4 and all(f.left is None for f in frames)
     np.testing.assert_array_equal(frames[1].right.palm_position, [10.0, 200.0, 5.0])
     np.testing.assert_array_equal(frames[1].right.finger_bends, [0, -1, -1, -1, -1])
     assert frames[2].right is None and frames[3].right is None
-    np.testing.assert_allclose([f.device_time for f in frames[:3]], [1.0, 1.01, 1.02], rtol=1e-7)  # float32
+    sent_times = [f.device_time for f in frames[:3]]
+    np.testing.assert_allclose(sent_times, [1.0, 1.01, 1.02], rtol=1e-7)  # sent as float32
     assert abs(frames[3].device_time - time.monotonic()) < 1.0  # stamped on arrival
 
 

@@ -116,7 +116,8 @@ def test_palm_position_follows_the_image(detected):
 
 
 def test_webcam_device_reads_an_image_source(photos):
-    device = WebcamDevice(str(photos["hand_thumb_up"]), mirror=False, reconnect_min_s=5.0, reconnect_max_s=5.0)
+    once = {"reconnect_min_s": 5.0, "reconnect_max_s": 5.0}  # no second reading within the test
+    device = WebcamDevice(str(photos["hand_thumb_up"]), mirror=False, **once)
     device.start()
     end = time.monotonic() + 8
     while device.frames == 0 and time.monotonic() < end:
@@ -130,7 +131,8 @@ def test_webcam_device_reads_an_image_source(photos):
 
 
 def test_missing_camera_keeps_trying_without_raising(mediapipe, tmp_path):
-    device = WebcamDevice(str(tmp_path / "no-such-camera.mp4"), reconnect_min_s=5.0, reconnect_max_s=5.0)
+    device = WebcamDevice(str(tmp_path / "no-such-camera.mp4"), reconnect_min_s=5.0,
+                          reconnect_max_s=5.0)
     device.start()
     end = time.monotonic() + 3
     while device.last_error is None and time.monotonic() < end:

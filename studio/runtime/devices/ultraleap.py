@@ -75,6 +75,8 @@ class UltraleapDevice(Device):
                 await asyncio.sleep(self._backoff.next())
         except asyncio.CancelledError:
             pass
+        finally:
+            self._loop = self._task = None
 
     async def _read_one_connection(self) -> str:
         """Connect, send the hello messages, queue frames until the connection ends -> why."""
