@@ -62,7 +62,8 @@ class TimelineStrip(pg.PlotWidget):
         self.setMinimumHeight(150)
         self.region = pg.LinearRegionItem((0.5, 1.0), movable=False, brush=(*NO_RETURN_COLOR, 35),
                                           pen=pg.mkPen(None))
-        self.key_line = pg.InfiniteLine(angle=90, movable=False, pen=pg.mkPen(KEY_MARK_COLOR, style=Qt.PenStyle.DashLine),
+        self.key_line = pg.InfiniteLine(angle=90, movable=False,
+                                        pen=pg.mkPen(KEY_MARK_COLOR, style=Qt.PenStyle.DashLine),
                                         label="key pose", labelOpts={"position": 0.05, "color": KEY_MARK_COLOR})
         self.line = pg.InfiniteLine(0.5, angle=90, movable=True, bounds=(0.0, 1.0),
                                     pen=pg.mkPen(NO_RETURN_COLOR, width=3), hoverPen=pg.mkPen((255, 220, 150), width=5),
@@ -160,7 +161,7 @@ class ActionModelTab(QWidget):
         top = QSplitter()
         top.addWidget(left)
         top.addWidget(right)
-        top.setSizes([380, 900])
+        top.setSizes([330, 950])
         body = QSplitter(Qt.Orientation.Vertical)
         body.addWidget(top)
         body.addWidget(self.timeline)
@@ -179,8 +180,11 @@ class ActionModelTab(QWidget):
 
     @property
     def model(self) -> ActionModel | None:
-        built = self.context.built
-        return None if built is None else next((a for a in built.actions if a.name == self.model_name), None)
+        """The built model of this name, None where it is not built (or no longer in the project)."""
+        built, project = self.context.built, self.context.project
+        if built is None or self.model_name not in {spec.name for spec in project.action_models}:
+            return None
+        return next((a for a in built.actions if a.name == self.model_name), None)
 
     # --- model -> view -------------------------------------------------------------------------
 
@@ -194,7 +198,8 @@ class ActionModelTab(QWidget):
         project = self.context.project
         spec = project.action_model(self.model_name)
         clips = [project.motion(i) for i in spec.examples]
-        self.title.setText(f"<b>{model.name}</b> — {len(model.examples)} examples, key pose at t = {model.t_key:.2f}, "
+        self.title.setText(f"<b>{model.name}</b> — {len(model.examples)} examples, "
+                           f"key pose at t = {model.t_key:.2f}, "
                            f"round trip ≤ {self.context.built.round_trip_mm[model.name]:.1f} mm")
         self.statement.setText(idle_fingers_statement(model))
         with QSignalBlocker(self.components_spin):
@@ -266,7 +271,7 @@ class ActionModelsTab(QWidget):
         super().__init__(parent)
         self.context = context
         self.models = QListWidget()
-        self.models.setMaximumWidth(160)
+        self.models.setMaximumWidth(130)
         self.models.currentTextChanged.connect(self._on_chosen)
         self.view = ActionModelTab(context, "")
         layout = QHBoxLayout(self)
@@ -278,14 +283,17 @@ class ActionModelsTab(QWidget):
             self._on_models_changed()
 
     def _on_models_changed(self) -> None:
+        """Follow added, removed and renamed models, keeping the chosen one (or its row)."""
         names = [spec.name for spec in self.context.project.action_models]
-        current = self.models.currentItem().text() if self.models.currentItem() else None
-        with QSignalBlocker(self.models):
-            self.models.clear()
-            self.models.addItems(names)
-            row = names.index(current) if current in names else 0
-            self.models.setCurrentRow(row if names else -1)
-        if names and names[row] != self.view.model_name:
+        if names != [self.models.item(i).text() for i in range(self.models.count())]:
+            current, row = self.view.model_name, self.models.currentRow()
+            row = names.index(current) if current in names else min(max(row, 0), len(names) - 1)
+            with QSignalBlocker(self.models):
+                self.models.clear()
+                self.models.addItems(names)
+                self.models.setCurrentRow(row)
+        row = self.models.currentRow()
+        if row >= 0 and names[row] != self.view.model_name:
             self.view.set_model_name(names[row])
 
     def _on_chosen(self, name: str) -> None:

@@ -51,13 +51,15 @@ class FigureRow(SkeletonView):
 
     def __init__(self, parent=None):
         super().__init__(parent)
-        self.setMinimumSize(160, 140)
+        self.setMinimumSize(120, 100)
         self.figures: list[StickFigure] = []
         self.ghosts: list[StickFigure] = []
         self._parents: np.ndarray | None = None
         self._hidden: tuple[int, ...] = ()
-        self._slots = np.zeros(0)
-        self._size = (1.0, 1.8, 0.0)  # width, height, reach toward the camera of what is shown, metres
+        self.slots = np.zeros(0)
+        """(N,) x of each figure's slot, metres."""
+        self.extent = (1.0, 1.8, 0.0)
+        """Width, height and reach toward the camera of what is shown, metres."""
         self.opts["fov"] = self.FOV
 
     def set_poses(self, parents: np.ndarray, hidden: Sequence[int], poses: Sequence[np.ndarray],
@@ -70,18 +72,18 @@ class FigureRow(SkeletonView):
         every = np.concatenate([p[shown] for p in shifted + ghost_shifted])
         half_width = max(np.abs(every[:, 0]).max(), 0.25)
         spacing = 2 * half_width + self.MARGIN
-        self._slots = (np.arange(len(poses)) - (len(poses) - 1) / 2) * spacing
+        self.slots = (np.arange(len(poses)) - (len(poses) - 1) / 2) * spacing
         for i, (figure, pose) in enumerate(zip(self.figures, shifted)):
-            figure.set_pose(pose + [self._slots[i], 0.0, 0.0])
+            figure.set_pose(pose + [self.slots[i], 0.0, 0.0])
             figure.set_color(colors[i])
         for i, (ghost, pose) in enumerate(zip(self.ghosts, ghost_shifted)):
-            ghost.set_pose(pose + [self._slots[i], 0.0, 0.0])
-        self._size = (len(poses) * spacing, float(max(every[:, 1].max(), 0.5)), float(max(every[:, 2].max(), 0.0)))
+            ghost.set_pose(pose + [self.slots[i], 0.0, 0.0])
+        self.extent = (len(poses) * spacing, float(max(every[:, 1].max(), 0.5)), float(max(every[:, 2].max(), 0.0)))
         self._frame()
 
     def move_figure(self, i: int, pose: np.ndarray, anchor: np.ndarray) -> None:
         """Re-pose figure i at its slot, keeping the row's layout and camera."""
-        self.figures[i].set_pose(np.asarray(pose) - _ground(anchor) + [self._slots[i], 0.0, 0.0])
+        self.figures[i].set_pose(np.asarray(pose) - _ground(anchor) + [self.slots[i], 0.0, 0.0])
 
     def _ensure(self, parents, hidden, count, ghost_count) -> None:
         """Figures and ghosts for this skeleton, created or removed to match the counts."""
@@ -106,7 +108,7 @@ class FigureRow(SkeletonView):
 
     def _frame(self) -> None:
         """Camera in front of the row, far enough for its width and height to fit this view."""
-        width, height, reach = self._size
+        width, height, reach = self.extent
         aspect = max(self.height(), 1) / max(self.width(), 1)
         tan_half = np.tan(np.radians(self.FOV / 2))
         distance = 1.15 * max(width / 2 / tan_half, height / 2 / (tan_half * aspect)) + reach
@@ -123,7 +125,7 @@ class ComponentPreview(QWidget):
     the selected component at the slider's θ_j over a ghost of the average pose."""
 
     selected_changed = Signal(int)
-    COLUMNS = 3
+    TITLE_HEIGHT = 20  # pixels above each cell's view
 
     def __init__(self, parent=None, average_color=AVERAGE_COLOR, symbol: str = "θ"):
         super().__init__(parent)
@@ -132,7 +134,6 @@ class ComponentPreview(QWidget):
         self.selected = 0
         self._count = 0
         self._pose_of: Callable[[np.ndarray], np.ndarray] | None = None
-        self._features: FeatureSpace | None = None
         self._average = self._anchor = None
         self._titles: list[str] = []
 
@@ -146,8 +147,9 @@ class ComponentPreview(QWidget):
         grid_column.setContentsMargins(0, 0, 0, 0)
         grid_column.addWidget(self.legend)
         grid_column.addLayout(self.grid, 1)
-        grid_box = QWidget()
+        self.grid_box = grid_box = QWidget()
         grid_box.setLayout(grid_column)
+        self._columns = 0
         self.sweep_title = QLabel()
         self.sweep_title.setWordWrap(True)
         self.sweep_view = FigureRow()
@@ -180,30 +182,53 @@ class ComponentPreview(QWidget):
     def set_model(self, features: FeatureSpace, count: int, pose_of: Callable[[np.ndarray], np.ndarray],
                   titles: Sequence[str]) -> None:
         """Show `count` components; pose_of maps coefficients (count,) to joint positions (J, 3)."""
-        self._features, self._count, self._pose_of, self._titles = features, count, pose_of, list(titles)
+        self._count, self._pose_of, self._titles = count, pose_of, list(titles)
         parents, hidden = features.character.skeleton.parents, features.ancestors
         self._average = pose_of(np.zeros(count))
         self._anchor = self._average[features.pelvis]
         while len(self.cells) < count:
             self._add_cell()
-        columns = min(self.COLUMNS, max(count, 1))
         for j, (cell, title, row) in enumerate(self.cells):
             cell.setVisible(j < count)
             if j >= count:
                 continue
-            self.grid.addWidget(cell, j // columns, j % columns)
             unit = np.eye(count)[j]
             poses = [pose_of(-unit), self._average, pose_of(unit)]
             title.setText(titles[j])
             row.set_poses(parents, hidden, poses, [self._anchor] * 3, [MIN_COLOR, self.average_color, MAX_COLOR])
         self.sweep_view.set_poses(parents, hidden, [self._average], [self._anchor], [SWEEP_COLOR],
                                   ghosts=[self._average])
+        self._columns = 0
+        self._arrange()
         self.select(min(self.selected, count - 1), force=True)
 
-    def clear(self) -> None:
-        self._count = 0
-        for cell, _, _ in self.cells:
-            cell.hide()
+    def resizeEvent(self, event) -> None:
+        super().resizeEvent(event)
+        self._arrange()
+
+    def _arrange(self) -> None:
+        """Lay the cells out in the number of columns that shows the figures largest."""
+        if not self._count:
+            return
+        width, height = self.cells[0][2].extent[:2]
+        room_w, room_h = self.grid_box.width(), self.grid_box.height() - self.legend.height()
+
+        def scale(columns: int) -> float:
+            rows = -(-self._count // columns)
+            return min(room_w / columns / width, (room_h / rows - self.TITLE_HEIGHT) / height)
+
+        laid_out = self.isVisible() and room_w > 0 and room_h > 0
+        columns = max(range(1, self._count + 1), key=scale) if laid_out else min(3, self._count)
+        if columns == self._columns:
+            return
+        self._columns = columns
+        for j, (cell, _, _) in enumerate(self.cells[:self._count]):
+            self.grid.removeWidget(cell)
+            self.grid.addWidget(cell, j // columns, j % columns)
+        for i in range(self.grid.rowCount()):
+            self.grid.setRowStretch(i, int(i < -(-self._count // columns)))
+        for i in range(self.grid.columnCount()):
+            self.grid.setColumnStretch(i, int(i < columns))
 
     def select(self, j: int, force: bool = False) -> None:
         """Make component j the swept one (highlighted)."""
@@ -277,7 +302,10 @@ class ComponentTable(QTableWidget):
 
     def set_model(self, model, dofs: Sequence[str], overrides: dict[str, int]) -> None:
         """Fill from a built pose or action model and the project's overrides (DOF -> component)."""
-        blocker = QSignalBlocker(self)
+        with QSignalBlocker(self):
+            self._fill(model, dofs, overrides)
+
+    def _fill(self, model, dofs: Sequence[str], overrides: dict[str, int]) -> None:
         selected = self.currentRow()
         self.setRowCount(model.pca.k)
         self.combos = []
@@ -296,12 +324,12 @@ class ComponentTable(QTableWidget):
             for dof in dofs:
                 combo.addItem(dof, dof)
             combo.setCurrentIndex(0 if pinned is None else 1 + list(dofs).index(pinned))
-            combo.activated.connect(lambda index, j=j, combo=combo: self.assignment_chosen.emit(j, combo.itemData(index)))
+            combo.activated.connect(
+                lambda index, j=j, combo=combo: self.assignment_chosen.emit(j, combo.itemData(index)))
             self.setCellWidget(j, 2, combo)
             self.combos.append(combo)
         self.resizeColumnsToContents()
         self.selectRow(min(max(selected, 0), model.pca.k - 1))
-        del blocker
 
 
 def _spec(project: Project, model: str | None):

@@ -150,7 +150,7 @@ class SelectionEditor(QWidget):
             if point is not None:
                 self.point.setData([point[0]], [point[1]])
 
-    def refresh(self, *args) -> None:
+    def refresh(self) -> None:
         """Redraw from the project's models (positions, radii, basis) and their Eq. 9 field."""
         project = self.context.project
         specs = project.action_models
@@ -246,7 +246,6 @@ class SelectionEditor(QWidget):
             command = commands.set_selection_radius(self.context.project, self.selected, "auto")
             command.merge_id = None  # a click is its own step, not the continuation of a radius drag
             self.context.push(command)
-
 
     def _on_scene_clicked(self, event) -> None:
         if event.button() != Qt.MouseButton.LeftButton:

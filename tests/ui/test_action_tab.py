@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 from gui_helpers import drag, drawn_pixels, open_context
 
+from studio.project import commands
 from studio.ui.action_tab import ActionModelsTab, ActionModelTab
 
 
@@ -20,7 +21,7 @@ def test_key_pose_preview_at_min_and_max(qtbot, context):
     for j, (_, _, row) in enumerate(tab.preview.cells[:2]):
         unit = np.eye(2)[j]
         minimum, maximum = (walk.key_pose(s * unit).global_positions for s in (-1, 1))
-        low, high = (row.figures[i].positions - [row._slots[i], 0, 0] for i in (0, 2))
+        low, high = (row.figures[i].positions - [row.slots[i], 0, 0] for i in (0, 2))
         np.testing.assert_allclose(high - low, maximum - minimum, atol=1e-9)
         spans.append(np.linalg.norm(high - low, axis=-1).max())
     assert spans[0] >= 0.10  # metres: φ1 = −1 and +1 differ by at least 10 cm somewhere
@@ -31,7 +32,8 @@ def test_key_pose_preview_at_min_and_max(qtbot, context):
 def test_dropped_component_is_stated(qtbot, context):
     tab = ActionModelTab(context, "jab")
     qtbot.addWidget(tab)
-    assert tab.statement.text() == "3 examples span 2 components (of the 3 asked for): the left ring finger does nothing"
+    assert tab.statement.text() == ("3 examples span 2 components (of the 3 asked for): "
+                                    "the left ring finger does nothing")
     assert [combo.currentText() for combo in tab.table.combos] == ["auto: left_index", "auto: left_middle"]
 
 
@@ -62,14 +64,11 @@ def test_dragging_no_return_is_one_command_and_undo_restores(qtbot, context):
     assert project.action_model("jab").no_return == pytest.approx(0.8, abs=0.01)
     assert len(stack) == 1 and stack.command(0).text == "Set time of no return of jab"
     assert strip.region.getRegion()[0] == pytest.approx(project.action_model("jab").no_return)
-    with qtbot.waitSignal(context.built_changed, timeout=5000):
-        pass
-    assert context.built.action("jab").no_return == project.action_model("jab").no_return
     context.undo.undo()
     assert project.action_model("jab").no_return == 0.6
     with qtbot.waitSignal(context.built_changed, timeout=5000):
         pass
-    assert strip.line.value() == pytest.approx(0.6)
+    assert context.built.action("jab").no_return == 0.6 and strip.line.value() == pytest.approx(0.6)
 
 
 def test_gl_views_are_drawn_and_the_list_switches_models(qtbot, context):
@@ -86,3 +85,7 @@ def test_gl_views_are_drawn_and_the_list_switches_models(qtbot, context):
     counts = [drawn_pixels(v) for v in [view.key_poses, view.preview.sweep_view]
               + [row for _, _, row in view.preview.cells[:2]]]
     assert min(counts) > 150, counts
+    context.push(commands.rename_action_model(context.project, "turn", "pivot"))
+    assert tabs.models.currentItem().text() == "pivot" and tabs.view.model_name == "pivot"
+    context.undo.undo()
+    assert tabs.models.item(2).text() == "turn" and tabs.view.model_name == "turn"

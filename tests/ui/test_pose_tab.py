@@ -15,7 +15,7 @@ def context(small_project):
 
 def _unslotted(row, i):
     """Figure i of a FigureRow without its slot offset (the pose relative to the row's anchor)."""
-    return row.figures[i].positions - [row._slots[i], 0.0, 0.0]
+    return row.figures[i].positions - [row.slots[i], 0.0, 0.0]
 
 
 def test_preview_shows_each_component_at_min_average_max(qtbot, context):
@@ -61,11 +61,10 @@ def test_assignment_combo_pushes_one_command_and_undo_restores(qtbot, context):
     component = automatic["right_x"]
     combo = tab.table.combos[component]
     assert combo.currentText() == "auto: right_x"
-    before = len(stack)
-    combo.setFocus()
-    qtbot.keyClick(combo, Qt.Key.Key_Down)  # "auto" -> the first DOF, right_x: pins it
-    qtbot.keyClick(combo, Qt.Key.Key_Down)  # -> right_y
-    assert len(stack) == before + 2
+    index = combo.findData("right_y")
+    combo.setCurrentIndex(index)
+    combo.activated.emit(index)  # what the combo sends when the user picks an entry
+    assert len(stack) == 1 and stack.command(0).text == "Assign right_y"
     assert project.pose_model.assignment == {"right_y": component}
     with qtbot.waitSignal(context.built_changed, timeout=5000):
         pass
@@ -73,12 +72,23 @@ def test_assignment_combo_pushes_one_command_and_undo_restores(qtbot, context):
     assert tab.table.combos[component].currentText() == "right_y"
     with qtbot.waitSignal(context.built_changed, timeout=5000):
         context.undo.undo()
-    assert project.pose_model.assignment == {"right_x": component}
-    with qtbot.waitSignal(context.built_changed, timeout=5000):
-        context.undo.undo()
     assert project.pose_model.assignment == {}
     assert context.built.pose.assignment.component == automatic
     assert tab.table.combos[component].currentText() == "auto: right_x"
+
+
+def test_pinning_a_dof_to_a_pinned_component_replaces_the_pin_in_one_step(qtbot, context):
+    tab = PoseModelTab(context)
+    qtbot.addWidget(tab)
+    project, stack = context.project, context.undo.stack
+    context.push(commands.set_assignment(project, None, "right_x", 2))
+    tab.table.assignment_chosen.emit(2, "right_y")
+    assert project.pose_model.assignment == {"right_y": 2} and len(stack) == 2
+    tab.table.assignment_chosen.emit(2, None)  # "auto": the component goes back to Eq. 4
+    assert project.pose_model.assignment == {} and len(stack) == 3
+    context.undo.undo()
+    context.undo.undo()
+    assert project.pose_model.assignment == {"right_x": 2}
 
 
 def test_fewer_components_unpin_the_dofs_of_the_dropped_ones_in_one_step(qtbot, context):
