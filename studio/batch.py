@@ -8,7 +8,7 @@ from pathlib import Path
 from studio.motion import bvh
 from studio.project import load_project
 from studio.runtime.controls import read_controls_jsonl
-from studio.runtime.leap import read_recording
+from studio.runtime.devices.replay import load_stream
 from studio.runtime.performer import perform_controls, perform_hands
 
 
@@ -54,7 +54,8 @@ def _is_controls_file(path: Path) -> bool:
 
 
 def perform(project: Path, stream: Path, output: Path | None, report: bool) -> int:
-    """Re-perform a recorded hand stream or a controls file; optionally write the take as BVH."""
+    """Re-perform a hand stream (a Leap recording or a take's hand stream recorded by studio) or a
+    controls file; optionally write the take as BVH."""
     try:
         built = _load_built(project)
         controller = built.controller()
@@ -63,7 +64,7 @@ def perform(project: Path, stream: Path, output: Path | None, report: bool) -> i
                                                                     max(a.n_phi for a in built.actions)))
             stats = None
         else:
-            frames, stats = read_recording(stream)
+            frames, stats = load_stream(stream)
             take = perform_hands(controller, frames, built.hand_driver(controller))
         if output is not None:
             bvh.save(take.to_motion(built.character), output)

@@ -48,8 +48,8 @@ def _parser() -> argparse.ArgumentParser:
     build.set_defaults(func=_build)
     perform = sub.add_parser("perform", help="re-perform a recorded hand stream or a controls file")
     perform.add_argument("project", type=Path)
-    perform.add_argument("--input", type=Path, required=True, help="Leap recording (.json, .json.lz, .jsonl) "
-                         "or a controls file (JSON Lines with dt, theta, phi, t, s, execute)")
+    perform.add_argument("--input", type=Path, required=True, help="a hand stream (Leap recording .json/.json.lz/.jsonl, "
+                         "or a take's .hands.jsonl) or a controls file (JSON Lines with dt, theta, phi, t, s, execute)")
     perform.add_argument("--output", type=Path, help="write the take as BVH on the character's skeleton")
     perform.add_argument("--report", action="store_true", help="print per-action counts and the path length")
     perform.set_defaults(func=_perform)

@@ -104,3 +104,17 @@ def test_bad_input_is_a_clear_error(small_project, tmp_path, capsys):
     stream = _controls_file(tmp_path / "bad.jsonl", [{"dt": 0.1}, {"dt": 0.1, "theta": [3.0]}])
     assert main(["perform", str(small_project), "--input", str(stream)]) == 1
     assert "bad.jsonl:2" in capsys.readouterr().err
+
+
+def test_a_hand_stream_recorded_by_studio_replays_the_same_take(small_project, data_dir, tmp_path, capsys):
+    from studio.runtime.devices.replay import write_hand_stream
+
+    frames, _ = read_recording(data_dir / CLAPS)
+    stream = tmp_path / "take.hands.jsonl"
+    assert write_hand_stream(stream, frames[:200]) == 200
+    runs = []
+    for source in (stream, stream):
+        out = tmp_path / f"run{len(runs)}.bvh"
+        assert main(["perform", str(small_project), "--input", str(source), "--output", str(out)]) == 0
+        runs.append(bvh.load(out).global_positions())
+    assert runs[0].shape[0] == 200 and np.array_equal(runs[0], runs[1])  # deterministic re-performance
