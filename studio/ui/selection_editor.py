@@ -2,6 +2,7 @@
 RBF field of `studio.model.selection.SelectionSpace`, and an optional current control point."""
 from __future__ import annotations
 
+import colorsys
 from collections.abc import Sequence
 
 import numpy as np
@@ -15,16 +16,16 @@ from studio.project.errors import ProjectError
 
 from .context import ProjectContext
 
-PALETTE = np.array([(66, 135, 245), (235, 94, 85), (80, 200, 120), (240, 180, 60), (170, 110, 230),
-                    (60, 200, 210), (230, 120, 190), (160, 160, 90)], dtype=float)
+GOLDEN = (np.sqrt(5.0) - 1.0) / 2.0  # hue step: consecutive models get far-apart hues, none repeats
 POINT_COLOR = (40, 120, 255)
 RESOLUTION = 161  # field pixels per side
 MIN_RADIUS, MAX_RADIUS = 0.05, 2.0 * np.sqrt(2.0)
 HANDLE_ANGLES = np.radians([45, 135, 315, 225, 90, 0, 270, 180])  # where the radius handle may sit, in order
 
 
-def _colour(k: int) -> tuple[int, int, int]:
-    return tuple(int(c) for c in PALETTE[k % len(PALETTE)])
+def palette(count: int) -> np.ndarray:
+    """(count, 3) distinct RGB colours (0..255), one per model, hues spread by the golden ratio."""
+    return np.array([colorsys.hsv_to_rgb((k * GOLDEN) % 1.0, 0.7, 0.95) for k in range(count)]) * 255.0
 
 
 def field_image(space: SelectionSpace, resolution: int = RESOLUTION) -> np.ndarray:
@@ -32,7 +33,7 @@ def field_image(space: SelectionSpace, resolution: int = RESOLUTION) -> np.ndarr
     brightness by the winner's score d_k (Eq. 9, from `SelectionSpace.field`)."""
     centres = -1.0 + (np.arange(resolution) + 0.5) * 2.0 / resolution
     winner, score = space.field(centres, centres)
-    return (PALETTE[winner % len(PALETTE)] * (0.12 + 0.88 * score)[..., None]).astype(np.uint8)
+    return (palette(len(space))[winner] * (0.12 + 0.88 * score)[..., None]).astype(np.uint8)
 
 
 def _handle_position(centre: np.ndarray, radius: float) -> np.ndarray:
@@ -58,15 +59,16 @@ class _ModelItems:
     """One model's centre marker, radius circle and radius handle."""
 
     def __init__(self, plot: pg.PlotItem, name: str, colour, editable: bool):
-        self.name = name
+        self.name, self.colour = name, colour
         self.centre = _Marker(size=14, symbol="o", movable=editable, pen=pg.mkPen("w", width=2),
                               brush=(*colour, 255), hoverPen=pg.mkPen((255, 255, 0), width=3),
                               hoverBrush=(*colour, 255), label=name,
-                              labelOpts={"offset": (10, -10), "color": (240, 240, 245), "anchor": (0, 1)})
-        self.circle = pg.PlotCurveItem(pen=pg.mkPen((*colour, 255), width=2))
+                              labelOpts={"offset": (10, -10), "color": (240, 240, 245), "anchor": (0, 1),
+                                         "fill": (20, 20, 25, 150)})
+        self.circle = pg.PlotCurveItem()
         self.handle = _Marker(size=10, symbol="s", movable=editable, pen=pg.mkPen("w", width=1),
                               brush=(*colour, 200), hoverBrush=(255, 255, 0, 255))
-        self.handle.setVisible(editable)
+        self.editable = editable
         for item in (self.circle, self.centre, self.handle):
             plot.addItem(item)
 
@@ -77,10 +79,10 @@ class _ModelItems:
     def place(self, position: np.ndarray, radius: float, automatic: bool, selected: bool) -> None:
         angles = np.linspace(0.0, 2 * np.pi, 97)
         self.circle.setData(position[0] + radius * np.cos(angles), position[1] + radius * np.sin(angles))
-        pen = self.circle.opts["pen"]
-        pen.setStyle(Qt.PenStyle.DashLine if automatic else Qt.PenStyle.SolidLine)
-        pen.setWidthF(3.0 if selected else 1.5)
+        pen = pg.mkPen((*self.colour, 255 if selected else 150), width=3.0 if selected else 1.2,
+                       style=Qt.PenStyle.DashLine if automatic else Qt.PenStyle.SolidLine)
         self.circle.setPen(pen)
+        self.handle.setVisible(self.editable and selected)
         if not self.centre.moving:
             self.centre.setPos(*position)
         if not self.handle.moving:
@@ -88,9 +90,9 @@ class _ModelItems:
 
 
 class SelectionEditor(QWidget):
-    """Drag a model to move it, drag the square on its circle to set its radius, "Auto radius" to
-    give it back to the nearest-neighbour rule; each drag is previewed live and pushed as one
-    command on release. `editable=False` shows the same space read-only (performance tab).
+    """Drag a model to move it; click it to select it, then drag the square on its circle to set its
+    radius, or "Auto radius" to give it back to the nearest-neighbour rule. Each drag is previewed
+    live and pushed as one command on release. `editable=False` shows the same space read-only (performance tab).
     clicked(x, y) / double_clicked(x, y): the user clicked that point of the space."""
 
     clicked = Signal(float, float)
@@ -157,7 +159,8 @@ class SelectionEditor(QWidget):
         if [i.name for i in self.items] != [s.name for s in specs]:
             for item in self.items:
                 item.remove(self.plot.getPlotItem())
-            self.items = [self._add(spec.name, k) for k, spec in enumerate(specs)]
+            colours = palette(len(specs)).astype(int)
+            self.items = [self._add(spec.name, tuple(colours[k])) for k, spec in enumerate(specs)]
             if self.selected not in [s.name for s in specs]:
                 self.selected = specs[0].name if specs else None
         self.image.setVisible(bool(specs))
@@ -180,8 +183,8 @@ class SelectionEditor(QWidget):
 
     # --- internals -----------------------------------------------------------------------------
 
-    def _add(self, name: str, k: int) -> _ModelItems:
-        item = _ModelItems(self.plot.getPlotItem(), name, _colour(k), self.editable)
+    def _add(self, name: str, colour: tuple[int, int, int]) -> _ModelItems:
+        item = _ModelItems(self.plot.getPlotItem(), name, colour, self.editable)
         item.centre.sigPositionChanged.connect(lambda _, n=name: self._on_moved(n, "position"))
         item.handle.sigPositionChanged.connect(lambda _, n=name: self._on_moved(n, "radius"))
         item.centre.sigPositionChangeFinished.connect(lambda _: self._on_released())

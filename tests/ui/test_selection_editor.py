@@ -5,7 +5,7 @@ from gui_helpers import click, drag, open_context
 
 from studio.model.selection import SelectionSpace
 from studio.project import commands
-from studio.ui.selection_editor import PALETTE, SelectionEditor, field_image
+from studio.ui.selection_editor import SelectionEditor, field_image, palette
 
 
 @pytest.fixture
@@ -36,7 +36,7 @@ def test_field_is_eq9_of_the_built_selection_space(editor, context):
     # at each model's own point its colour at full brightness (d_k = 1 there)
     for k, (x, y) in enumerate(built.positions):
         row, column = (np.array([y, x]) + 1) / 2 * len(image)
-        np.testing.assert_allclose(image[int(row), int(column)], PALETTE[k], atol=3)
+        np.testing.assert_allclose(image[int(row), int(column)], palette(3)[k], atol=3)
 
 
 def test_dragging_a_model_moves_it_once_and_undo_restores(qtbot, editor, context):
@@ -62,6 +62,9 @@ def test_dragging_a_model_moves_it_once_and_undo_restores(qtbot, editor, context
 def test_dragging_the_handle_sets_the_radius_and_auto_gives_it_back(qtbot, editor, context):
     project, stack = context.project, context.undo.stack
     handle = _marker(editor, "walk").handle
+    assert not handle.isVisible()  # only the selected model (jab, the first) shows its radius handle
+    click(editor.plot, 0.5, 0.0)
+    assert editor.selected == "walk" and handle.isVisible() and len(stack) == 0
     start = (handle.pos().x(), handle.pos().y())
     assert np.hypot(start[0] - 0.5, start[1]) == pytest.approx(0.8)  # the automatic radius, to turn
     end = (0.5 + 0.3 * np.cos(np.radians(135)), 0.3 * np.sin(np.radians(135)))
