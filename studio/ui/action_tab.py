@@ -172,6 +172,7 @@ class ActionModelTab(QWidget):
         layout.addWidget(body, 1)
 
         context.built_changed.connect(self._on_built)
+        context.build_failed.connect(self._on_built)
         self._on_built()
 
     def set_model_name(self, name: str) -> None:
@@ -188,7 +189,7 @@ class ActionModelTab(QWidget):
 
     # --- model -> view -------------------------------------------------------------------------
 
-    def _on_built(self) -> None:
+    def _on_built(self, *_message) -> None:
         model = self.model
         self.setEnabled(model is not None)
         if model is None:
@@ -277,8 +278,8 @@ class ActionModelsTab(QWidget):
         layout = QHBoxLayout(self)
         layout.addWidget(self.models)
         layout.addWidget(self.view, 1)
-        context.built_changed.connect(self._on_models_changed)
-        context.project_changed.connect(self._on_models_changed)
+        for signal in (context.project_opened, context.project_changed, context.built_changed):
+            signal.connect(self._on_models_changed)
         if context.project is not None:
             self._on_models_changed()
 

@@ -100,6 +100,8 @@ class PoseModelTab(QWidget):
     def _on_built(self) -> None:
         built, spec = self.context.built, self.context.project.pose_model
         pose = built.pose
+        for view in (self.table, self.preview, self.scree):
+            view.setEnabled(True)
         self._show_examples()
         with QSignalBlocker(self.k_spin):
             self.k_spin.setValue(spec.k)
@@ -115,6 +117,8 @@ class PoseModelTab(QWidget):
 
     def _on_build_failed(self, message: str) -> None:
         self._show_examples()
+        for view in (self.table, self.preview, self.scree):
+            view.setEnabled(self.context.built is not None)  # greyed: the last good models of this project
         self.status.setStyleSheet("color: #ff7a6a")
         self.status.setText(f"Build failed: {message}")
 

@@ -89,3 +89,11 @@ def test_gl_views_are_drawn_and_the_list_switches_models(qtbot, context):
     assert tabs.models.currentItem().text() == "pivot" and tabs.view.model_name == "pivot"
     context.undo.undo()
     assert tabs.models.item(2).text() == "turn" and tabs.view.model_name == "turn"
+
+
+def test_a_project_without_action_models_empties_the_list(qtbot, context, tmp_path):
+    tabs = ActionModelsTab(context)
+    qtbot.addWidget(tabs)
+    context.new(tmp_path / "empty")
+    assert tabs.models.count() == 0 and not tabs.view.isEnabled()
+    assert tabs.view.title.text() == "No action model named 'jab'"

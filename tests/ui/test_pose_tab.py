@@ -127,3 +127,11 @@ def test_gl_previews_are_drawn(qtbot, context):
     counts = [drawn_pixels(view) for view in views]
     assert min(counts) > 150, counts
     assert "Built: 12 poses → 6 components" in tab.status.text()
+
+
+def test_a_project_that_does_not_build_is_said_and_its_models_greyed(qtbot, context, tmp_path):
+    tab = PoseModelTab(context)
+    qtbot.addWidget(tab)
+    context.new(tmp_path / "empty")
+    assert tab.status.text() == "Build failed: the project has no skeleton and no motions"
+    assert tab.examples.rowCount() == 0 and not tab.table.isEnabled() and not tab.preview.isEnabled()

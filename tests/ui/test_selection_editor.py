@@ -104,3 +104,9 @@ def test_read_only_view_follows_edits(qtbot, context):
     assert not _marker(viewer, "jab").centre.movable and not viewer.auto_button.isVisibleTo(viewer)
     context.push(commands.set_selection_position(context.project, "turn", -0.5, 0.7))
     assert viewer.space.positions[2] == pytest.approx((-0.5, 0.7))
+
+
+def test_a_project_without_action_models_shows_an_empty_space(qtbot, editor, context, tmp_path):
+    context.new(tmp_path / "empty")
+    assert editor.items == [] and editor.space is None and not editor.image.isVisible()
+    assert editor.info.text() == "No action models"
