@@ -13,11 +13,14 @@ from studio.project import ProjectError
 from studio.project.autosave import discard_autosave, load_autosave, newer_autosave
 from studio.project.store import PROJECT_FILE, project_file
 
+from .action_tab import ActionModelsTab
 from .autosaver import Autosaver
 from .context import ProjectContext
 from .editor_tab import EditorTab
 from .importer import BVH_FILTER, import_files
 from .motion_panel import MotionPanel
+from .pose_tab import PoseModelTab
+from .selection_editor import SelectionEditor
 
 RECENT_KEY, RECENT_LIMIT = "recent_projects", 8
 COPY_KEY = "import/copy_into_project"
@@ -45,6 +48,12 @@ class MainWindow(QMainWindow):
         self.setCentralWidget(self.tabs)
         self.editor = EditorTab(self.context)
         self.add_tab(self.editor, "Motions")
+        self.pose_tab = PoseModelTab(self.context)
+        self.add_tab(self.pose_tab, "Pose model")
+        self.action_tab = ActionModelsTab(self.context)
+        self.add_tab(self.action_tab, "Action models")
+        self.selection_editor = SelectionEditor(self.context)
+        self.add_tab(self.selection_editor, "Selection space")
         self.motion_panel = MotionPanel(self.context)
         self.motion_dock = self.add_dock(self.motion_panel, "Motion list", Qt.DockWidgetArea.LeftDockWidgetArea)
         self.build_label = QLabel("no project")

@@ -63,6 +63,7 @@ class TimelineView(QWidget):
         self.key = pg.InfiniteLine(movable=True, pen=KEY_PEN, label="key pose",
                                    labelOpts={"position": 0.92, "color": (235, 70, 70)})
         self.playhead = pg.InfiniteLine(movable=True, pen=PLAYHEAD_PEN)
+        self.key.setZValue(5)  # above the playhead, which a click anywhere also moves
         self.poses = pg.ScatterPlotItem(symbol="t", size=11, brush=pg.mkBrush(120, 220, 140), pen=None)
         for item in (self.trim, self.poses, self.key, self.playhead):
             self.plot.addItem(item)
@@ -89,10 +90,11 @@ class TimelineView(QWidget):
                                  lambda new, old: commands.set_key_frame(context.project, self.motion_id, new, old=old))
         self.trim_drag = MarkDrag(context, self._trim, self._preview_trim,
                                   lambda new, old: commands.set_trim(context.project, self.motion_id, *new, old=old))
-        self.key.sigPositionChanged.connect(lambda line: self.key_drag.moved(self._snap(line.value())))
-        self.key.sigPositionChangeFinished.connect(lambda line: self.key_drag.finished())
-        self.trim.sigRegionChanged.connect(lambda region: self.trim_drag.moved(self._snap_trim(region.getRegion())))
-        self.trim.sigRegionChangeFinished.connect(lambda region: self.trim_drag.finished())
+        self.key.sigPositionChanged.connect(lambda line: self._moved(self.key_drag, self._snap(line.value())))
+        self.key.sigPositionChangeFinished.connect(lambda line: self._finished(self.key_drag))
+        self.trim.sigRegionChanged.connect(lambda region: self._moved(self.trim_drag,
+                                                                      self._snap_trim(region.getRegion())))
+        self.trim.sigRegionChangeFinished.connect(lambda region: self._finished(self.trim_drag))
         self.playhead.sigPositionChanged.connect(lambda line: context.set_frame(self._clamp_frame(line.value())))
         self.plot.scene().sigMouseClicked.connect(self._on_clicked)
         self.frame_box.valueChanged.connect(context.set_frame)
@@ -214,6 +216,14 @@ class TimelineView(QWidget):
         start = min(max(int(round(region[0])), 0), min(marks, default=frames - 1))
         stop = max(min(int(round(region[1])), frames), max(marks, default=start) + 1, start + 1)
         return start, stop
+
+    def _moved(self, drag: MarkDrag, value) -> None:
+        drag.moved(value)
+        self._refresh_marks()  # the mark snaps to the frame the project took
+
+    def _finished(self, drag: MarkDrag) -> None:
+        drag.finished()
+        self._refresh_marks()
 
     def _preview_key(self, frame: int) -> None:
         self.context.project.set_key_frame(self.motion_id, frame)

@@ -1,0 +1,97 @@
+"""Importing motions in the window: the file dialog and drops take the same path; one undoable step;
+a corrupted file or another skeleton shows an error naming the file and leaves the project as it was."""
+from __future__ import annotations
+
+from PySide6.QtCore import QMimeData, QPointF, Qt, QUrl
+from PySide6.QtGui import QDragEnterEvent, QDropEvent
+from PySide6.QtWidgets import QApplication, QProgressDialog
+from window_helpers import dialogs, folder, settings_file, window  # noqa: F401
+
+from studio.project import project_to_dict
+
+KICK = "bandai/kick/dataset-1_kick_normal_001.bvh"
+CMU = "cmu/jump/01_01.bvh"
+
+
+def _mime(*paths) -> QMimeData:
+    data = QMimeData()
+    data.setUrls([QUrl.fromLocalFile(str(p)) for p in paths])
+    return data
+
+
+def test_a_file_from_the_dialog_is_one_undoable_step(window, folder, dialogs, data_dir):
+    window.open_project(folder)
+    project = window.context.project
+    dialogs.files = [str(data_dir / KICK)]
+    window.import_action.trigger()
+    clip = project.motions[-1]
+    assert clip.id == "dataset-1_kick_normal_001" and clip.trim == (0, 358)
+    assert project.motion_path(clip.id).resolve() == (data_dir / KICK).resolve()
+    assert window.context.current_motion == clip.id and window.isWindowModified()
+    unused = window.motion_panel.tree.topLevelItem(window.motion_panel.tree.topLevelItemCount() - 1)
+    assert unused.text(0) == "Unused" and unused.child(0).text(0) == clip.id
+    assert window.undo_action.text() == f"Undo Add motion {clip.id}"
+    window.undo_action.trigger()
+    assert clip.id not in [c.id for c in project.motions] and window.context.current_motion is None
+    assert dialogs.errors == []
+
+
+def test_a_corrupted_file_and_a_cmu_file_are_refused_and_change_nothing(window, folder, dialogs, data_dir,
+                                                                        tmp_path):
+    window.open_project(folder)
+    before = project_to_dict(window.context.project)
+    lines = (data_dir / KICK).read_text().splitlines()
+    bad = tmp_path / "corrupted.bvh"
+    bad.write_text("\n".join(lines[:200] + ["0.0 1.0 nan?"] + lines[201:]) + "\n")
+    dialogs.files = [str(bad)]
+    window.import_action.trigger()
+    title, text = dialogs.errors[-1]
+    assert title == "Motions not imported" and str(bad) in text and "line 201" in text
+    window.import_files([data_dir / CMU])
+    title, text = dialogs.errors[-1]
+    assert str(data_dir / CMU) in text and "missing joints: joint_Root" in text and "extra joints: LHipJoint" in text
+    assert project_to_dict(window.context.project) == before
+    assert len(window.context.undo.stack) == 0 and not window.isWindowModified()
+    assert window.statusBar().currentMessage() == "Imported 0 of 1 motion file(s): 1 refused"
+
+
+def test_dropped_files_import_through_the_same_path_with_progress(window, folder, dialogs, data_dir):
+    window.open_project(folder)
+    files = [data_dir / KICK, data_dir / CMU, data_dir / "bandai/pose/dataset-1_bow_old_001.bvh"]
+    mime = _mime(*files)  # kept alive: the events do not own it
+    enter = QDragEnterEvent(QPointF(50, 50), Qt.DropAction.CopyAction, mime, Qt.MouseButton.LeftButton,
+                            Qt.KeyboardModifier.NoModifier)
+    QApplication.sendEvent(window, enter)
+    assert enter.isAccepted()
+    drop = QDropEvent(QPointF(50, 50), Qt.DropAction.CopyAction, mime, Qt.MouseButton.LeftButton,
+                      Qt.KeyboardModifier.NoModifier)
+    QApplication.sendEvent(window, drop)
+    project = window.context.project
+    assert [c.id for c in project.motions[-2:]] == ["dataset-1_kick_normal_001", "dataset-1_bow_old_001"]
+    assert window.context.undo.stack.undo_text() == "Import 2 motions"
+    [progress] = window.findChildren(QProgressDialog)
+    assert progress.maximum() == 3 and progress.labelText() == f"Reading {files[2].name} (3 of 3)"
+    [(title, text)] = dialogs.errors
+    assert str(data_dir / CMU) in text and str(data_dir / KICK) not in text
+
+
+def test_a_text_file_is_not_taken(window, folder, tmp_path):
+    window.open_project(folder)
+    note = tmp_path / "notes.txt"
+    note.write_text("not a motion")
+    mime = _mime(note)
+    enter = QDragEnterEvent(QPointF(50, 50), Qt.DropAction.CopyAction, mime, Qt.MouseButton.LeftButton,
+                            Qt.KeyboardModifier.NoModifier)
+    enter.ignore()
+    QApplication.sendEvent(window, enter)
+    assert not enter.isAccepted()
+
+
+def test_copying_puts_the_file_in_the_project(window, folder, data_dir):
+    window.open_project(folder)
+    window.copy_action.setChecked(True)
+    window.import_files([data_dir / KICK])
+    clip = window.context.project.motions[-1]
+    assert clip.path == "motions/dataset-1_kick_normal_001.bvh"
+    assert (folder / clip.path).read_bytes() == (data_dir / KICK).read_bytes()
+    assert window.settings.value("import/copy_into_project", type=bool)

@@ -1,0 +1,144 @@
+"""The main window: opening (demo or small project), modified flag and save, undo/redo actions,
+autosave and recovery, unreadable projects, recent projects and geometry, new project, save as."""
+from __future__ import annotations
+
+import json
+import os
+
+import numpy as np
+from gui_helpers import drawn_pixels
+from PySide6.QtCore import QSettings
+from PySide6.QtGui import QKeySequence
+from window_helpers import Button, demo_or_small, dialogs, folder, settings_file, window  # noqa: F401
+
+from studio.project import commands, load_project
+from studio.project.autosave import autosave_file
+from studio.ui.main_window import MainWindow
+from studio.ui.motion_panel import motion_groups
+
+
+def test_opens_the_project_with_its_groups_and_draws_the_selected_motion(window, demo_or_small):
+    assert window.open_project(demo_or_small)
+    project = window.context.project
+    assert window.windowTitle() == f"{project.name}[*] — studio" and not window.isWindowModified()
+    tree = window.motion_panel.tree
+    titles = [tree.topLevelItem(i).text(0) for i in range(tree.topLevelItemCount())]
+    assert titles == [title for title, _ in motion_groups(project)]
+    assert titles[0] == "Pose model" and len(titles) == len(project.action_models) + 2
+    assert window.build_label.text().startswith("built: pose model k=")
+    clip = project.action_models[0].examples[0]
+    window.motion_panel.tree.setCurrentItem(window.motion_panel.item(clip))
+    assert window.context.current_motion == clip
+    assert window.context.frame == project.motion(clip).key_frame
+    expected = window.context.positions(clip)[window.context.frame]
+    np.testing.assert_allclose(window.figure.positions, expected)
+    assert drawn_pixels(window.viewport, (320, 320)) > 100
+
+
+def test_an_edit_marks_the_window_modified_and_save_clears_it(window, folder):
+    window.open_project(folder)
+    project = window.context.project
+    window.context.push(commands.set_key_frame(project, "jab1", 60))
+    assert window.isWindowModified()
+    assert window.undo_action.text() == "Undo Set key frame of jab1" and window.undo_action.isEnabled()
+    window.save_action.trigger()
+    assert not window.isWindowModified()
+    assert load_project(folder).motion("jab1").key_frame == 60
+    window.undo_action.trigger()
+    assert project.motion("jab1").key_frame == 71 and window.isWindowModified()  # differs from the file
+    window.redo_action.trigger()
+    assert project.motion("jab1").key_frame == 60 and not window.isWindowModified()
+
+
+def test_undo_and_redo_shortcuts(window):
+    assert window.undo_action.shortcut() == QKeySequence("Ctrl+Z")
+    assert window.redo_action.shortcuts()[0] == QKeySequence("Ctrl+Shift+Z")
+    assert not window.undo_action.isEnabled() and not window.redo_action.isEnabled()
+
+
+def test_a_refused_edit_changes_nothing_and_says_why(window, folder):
+    window.open_project(folder)
+    assert not window.context.push(commands.set_key_frame(window.context.project, "jab1", 5))  # outside 52-94
+    assert window.context.project.motion("jab1").key_frame == 71 and not window.isWindowModified()
+    assert "trim range [52, 94)" in window.statusBar().currentMessage()
+
+
+def test_autosave_after_an_edit_and_recovery_on_open(qtbot, window, folder, dialogs, settings_file):
+    window.autosaver.after_edit.setInterval(50)
+    window.open_project(folder)
+    window.context.push(commands.set_base_foot(window.context.project, "walk1", "right"))
+    side = autosave_file(folder)
+    qtbot.waitUntil(side.exists, timeout=2000)
+    assert json.loads(side.read_text())["motions"][16]["base_foot"] == "right"
+    os.utime(folder / "project.json", (0, 0))  # the save is older than the autosave
+    # as if the first window had crashed: a second one opens the project and is offered the autosave
+    again = MainWindow(QSettings(str(settings_file), QSettings.Format.IniFormat))
+    qtbot.addWidget(again)
+    dialogs.answers = [Button.Yes]
+    assert again.open_project(folder)
+    assert dialogs.questions[-1][0] == "Recover unsaved changes?" and str(side) in dialogs.questions[-1][1]
+    assert again.context.project.motion("walk1").base_foot == "right" and again.isWindowModified()
+    again.save()
+    assert not side.exists() and load_project(folder).motion("walk1").base_foot == "right"
+
+
+def test_declining_the_recovery_discards_the_autosave(window, folder, dialogs):
+    project = load_project(folder)
+    project.set_base_foot("walk1", "right")
+    from studio.project.autosave import write_autosave
+
+    write_autosave(project)
+    os.utime(folder / "project.json", (0, 0))
+    assert window.open_project(folder)  # the stub answers No
+    assert window.context.project.motion("walk1").base_foot == "left" and not autosave_file(folder).exists()
+
+
+def test_an_unreadable_project_names_the_file_and_keeps_the_open_one(window, folder, tmp_path_factory, dialogs):
+    window.open_project(folder)
+    broken = tmp_path_factory.mktemp("broken")
+    (broken / "project.json").write_text('{"schema_version": 1, "motions": [}')
+    assert not window.open_project(broken)
+    title, text = dialogs.errors[-1]
+    assert title == "Cannot open project" and str(broken / "project.json") in text and "not valid JSON" in text
+    assert window.context.project.folder == folder
+
+
+def test_recent_projects_and_the_window_layout_live_in_qsettings(qtbot, window, folder, settings_file):
+    window.open_project(folder)
+    window.motion_dock.hide()
+    geometry = window.saveGeometry()
+    window.close()
+    settings = QSettings(str(settings_file), QSettings.Format.IniFormat)
+    assert settings.value("recent_projects") in ([str(folder)], str(folder))
+    assert settings.value("window/geometry") == geometry
+    again = MainWindow(settings)
+    qtbot.addWidget(again)
+    again.show()
+    assert not again.motion_dock.isVisible()  # the dock layout came back
+    again._fill_recent()
+    assert [a.text() for a in again.recent_menu.actions()] == [str(folder)]
+    assert "recent" not in (folder / "project.json").read_text()
+
+
+def test_a_new_project_builds_once_it_has_motions(window, tmp_path, dialogs, data_dir):
+    dialogs.folder = str(tmp_path / "fresh")
+    (tmp_path / "fresh").mkdir()
+    assert window.new_project()
+    assert load_project(tmp_path / "fresh").motions == [] and window.context.built is None
+    assert window.build_label.text() == "not built"
+    bows = sorted((data_dir / "bandai" / "pose").glob("*.bvh"))[:2]
+    window.import_files(bows)
+    assert [c.id for c in window.context.project.motions] == [p.stem for p in bows]
+    assert window.figure is not None and window.context.current_motion == bows[0].stem
+
+
+def test_save_as_keeps_the_motion_files_reachable(window, folder, tmp_path_factory, dialogs):
+    window.open_project(folder)
+    target = tmp_path_factory.mktemp("deeper") / "a" / "b"
+    target.mkdir(parents=True)
+    dialogs.folder = str(target)
+    assert window.save_as()
+    moved = load_project(target)  # raises if a motion file is not found from there
+    assert [moved.motion_path(c.id) for c in moved.motions] == [window.context.project.motion_path(c.id)
+                                                                 for c in moved.motions]
+    assert window.windowTitle().startswith("b[*]")

@@ -1,0 +1,75 @@
+"""Fixtures for the main-window tests: a writable copy of the small project, recorded dialogs, a
+window with its own QSettings file. Import the fixtures into a test module to use them."""
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+from PySide6.QtCore import QSettings
+from PySide6.QtWidgets import QFileDialog, QMessageBox
+
+from studio.ui.main_window import MainWindow
+
+DEMO = Path(__file__).resolve().parents[2] / "projects" / "demo"
+Button = QMessageBox.StandardButton
+
+
+class Dialogs:
+    """Stands in for the modal dialogs: records errors and questions, answers from `answers`
+    (then Discard to "Unsaved changes", No to anything else), returns `files` from file dialogs."""
+
+    def __init__(self):
+        self.errors: list[tuple[str, str]] = []
+        self.questions: list[tuple[str, str]] = []
+        self.answers: list = []
+        self.files: list[str] = []
+        self.folder = ""
+
+    def critical(self, parent, title, text, *args, **kwargs):
+        self.errors.append((title, text))
+        return Button.Ok
+
+    def question(self, parent, title, text, *args, **kwargs):
+        self.questions.append((title, text))
+        if self.answers:
+            return self.answers.pop(0)
+        return Button.Discard if title == "Unsaved changes" else Button.No
+
+
+@pytest.fixture
+def dialogs(monkeypatch) -> Dialogs:
+    stub = Dialogs()
+    monkeypatch.setattr(QMessageBox, "critical", stub.critical)
+    monkeypatch.setattr(QMessageBox, "question", stub.question)
+    monkeypatch.setattr(QFileDialog, "getOpenFileNames", lambda *a, **k: (list(stub.files), ""))
+    monkeypatch.setattr(QFileDialog, "getExistingDirectory", lambda *a, **k: stub.folder)
+    return stub
+
+
+@pytest.fixture
+def folder(small_project, tmp_path) -> Path:
+    """project.json of the small project copied to a folder at the same depth (its relative motion
+    paths still resolve), so tests may save and autosave there."""
+    shutil.copy(small_project / "project.json", tmp_path / "project.json")
+    return tmp_path
+
+
+@pytest.fixture
+def demo_or_small(small_project) -> Path:
+    """projects/demo when it exists, else the small project (both opened read-only)."""
+    return DEMO if (DEMO / "project.json").is_file() else small_project
+
+
+@pytest.fixture
+def settings_file(tmp_path_factory) -> Path:
+    return tmp_path_factory.mktemp("settings") / "studio.ini"
+
+
+@pytest.fixture
+def window(qtbot, dialogs, settings_file) -> MainWindow:
+    window = MainWindow(QSettings(str(settings_file), QSettings.Format.IniFormat))
+    qtbot.addWidget(window)
+    window.show()
+    qtbot.waitExposed(window)
+    return window
