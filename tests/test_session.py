@@ -9,6 +9,7 @@ import pytest
 from studio.motion import bvh
 from studio.runtime.controller import ActionState
 from studio.runtime.controls import Controls, read_controls_jsonl
+from studio.runtime.devices.replay import read_hand_stream
 from studio.runtime.leap import read_recording
 from studio.runtime.session import (
     ControlsPlayback,
@@ -161,6 +162,19 @@ def test_playback_keeps_an_execute_between_two_slow_ticks():
     playback = ControlsPlayback(steps)
     seen = [playback.advance(0.05) for _ in range(3)]
     assert [c.execute for c in seen[:2]] == [True, False] and seen[2] is None
+
+
+def test_a_take_driven_by_a_device_keeps_its_hand_stream(session, small_built, data_dir, tmp_path):
+    frames, _ = read_recording(data_dir / "hands/leapjs-playback/wave.json")
+    session.device = ListDevice(frames, per_drain=3)
+    session.start_recording("replay")
+    while session.device.frames:
+        session.step(1 / 40)
+    record = session.stop_recording().save(tmp_path, "take-001", small_built.character)
+    assert record["hands"] == "takes/take-001.hands.jsonl" and record["hand_frames"] == len(frames) == 111
+    replayed = read_hand_stream(tmp_path / record["hands"])
+    assert len(replayed) == 111
+    np.testing.assert_allclose(replayed[50].right.finger_joints, frames[50].right.finger_joints)
 
 
 def test_a_take_with_no_steps_is_refused(session, small_built, tmp_path):

@@ -33,7 +33,7 @@ class CalibrationDialog(QDialog):
         self.capture = CalibrationCapture()
         self.step = 0
         self.steps = QListWidget()
-        self.steps.setMaximumWidth(170)
+        self.steps.setFixedWidth(self.steps.fontMetrics().horizontalAdvance("✓ Fingers extended") + 36)
         for _, title, _, _ in CALIBRATION_STEPS:
             self.steps.addItem(title)
         self.instruction = QLabel()

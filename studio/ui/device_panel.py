@@ -19,6 +19,8 @@ from PySide6.QtWidgets import (
 
 from studio.runtime.devices import DeviceUnavailable
 
+from .monitors import TextLine
+
 STATUS_COLORS = {"connected": "#60c070", "connecting": "#e0c050", "disconnected": "#e05040",
                  "stopped": "#9aa3b5", "error": "#e05040"}
 
@@ -86,8 +88,11 @@ class DevicePanel(QGroupBox):
         self.option = QLineEdit()
         self.browse = QToolButton(text="…")
         self.connect_button = QPushButton("Connect")
-        self.status = QLabel()
-        self.status.setWordWrap(True)
+        self.status = TextLine()  # state and tracked hands, coloured by the state
+        self.counts = TextLine()  # frames, malformed, dropped
+        self.message = QLabel()  # why a device could not be made (rare: a QLabel may re-layout)
+        self.message.setWordWrap(True)
+        self.message.setVisible(False)
         self.calibrate = QPushButton("Calibrate…")
         layout = QGridLayout(self)
         layout.setContentsMargins(6, 4, 6, 4)
@@ -96,12 +101,13 @@ class DevicePanel(QGroupBox):
         layout.addWidget(self.option, 1, 0, 1, 2)
         layout.addWidget(self.browse, 1, 2)
         layout.addWidget(self.status, 2, 0, 1, 3)
-        layout.addWidget(self.calibrate, 3, 0, 1, 3)
+        layout.addWidget(self.counts, 3, 0, 1, 3)
+        layout.addWidget(self.message, 4, 0, 1, 3)
+        layout.addWidget(self.calibrate, 5, 0, 1, 3)
         self.picker.currentIndexChanged.connect(self._on_picked)
         self.browse.clicked.connect(self._on_browse)
         self.connect_button.clicked.connect(self._on_connect_clicked)
         self.calibrate.clicked.connect(self.calibrate_requested)
-        self._shown = None
         self._on_picked(0)
 
     @property
@@ -124,13 +130,20 @@ class DevicePanel(QGroupBox):
         try:
             device = kind.create(self.option.text().strip())
         except (DeviceUnavailable, ValueError, OSError) as error:
-            self._show_status(f"<span style='color:#e05040'>{error}</span>")
+            self.message.setText(f"<span style='color:#e05040'>{error}</span>")
+            self.message.setVisible(True)
             return False
+        self.message.setVisible(False)
+        self.attach(device)
+        return True
+
+    def attach(self, device) -> None:
+        """Drive the performance with a device made elsewhere (e.g. a looped replay); starts it."""
+        self.stop()
         device.start()
         self.device = device
         self.connect_button.setText("Disconnect")
         self.device_changed.emit(device)
-        return True
 
     def stop(self) -> None:
         """Stop the device (its queued frames stay drainable); the sliders drive again."""
@@ -140,26 +153,19 @@ class DevicePanel(QGroupBox):
         self.device = None
         self.connect_button.setText("Connect")
         self.device_changed.emit(None)
-        self._shown = None
 
     def refresh(self, tracked: dict[str, bool] | None = None) -> None:
-        """Show the device's state and counts (cheap: attribute reads; text set only on change)."""
+        """Show the device's state, tracked hands and counts (attribute reads; repainted on change)."""
         device = self.device
         if device is None:
-            line = "The sliders and the selection space drive the character."
-        else:
-            state = device.status
-            color = STATUS_COLORS.get(state.split(":")[0], "#e05040")
-            hands = "" if tracked is None else " · hands " + " ".join(
-                f"{side[0].upper()}{'✓' if ok else '✗'}" for side, ok in tracked.items())
-            line = (f"<b style='color:{color}'>{state}</b> · {device.frames} frames · "
-                    f"{device.stats.malformed} malformed · {device.dropped} dropped{hands}")
-        self._show_status(line)
-
-    def _show_status(self, line: str) -> None:
-        if line != self._shown:
-            self._shown = line
-            self.status.setText(line)
+            self.status.set_text("The sliders and the selection space drive.")
+            self.counts.set_text("")
+            return
+        state = device.status
+        hands = "" if tracked is None else " · hands " + " ".join(
+            f"{side[0].upper()}{'✓' if ok else '✗'}" for side, ok in tracked.items())
+        self.status.set_text(f"{state}{hands}", STATUS_COLORS.get(state.split(":")[0], "#e05040"))
+        self.counts.set_text(f"{device.frames} frames · {device.stats.malformed} malformed · {device.dropped} dropped")
 
     def _on_picked(self, index: int) -> None:
         kind = self.kind

@@ -6,7 +6,7 @@ import math
 import numpy as np
 from PySide6.QtCore import QRectF, Qt
 from PySide6.QtGui import QColor, QPainter, QPalette
-from PySide6.QtWidgets import QFormLayout, QGroupBox, QHBoxLayout, QLabel, QSizePolicy, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QFormLayout, QGroupBox, QHBoxLayout, QSizePolicy, QVBoxLayout, QWidget
 
 from studio.runtime.controller import ActionState, CharacterPose
 from studio.runtime.controls import Controls
@@ -72,6 +72,29 @@ class ValueBars(QWidget):
             painter.fillRect(QRectF(centre, y + 1, 1, self.ROW - 2), text)
 
 
+class TextLine(QWidget):
+    """One line of text painted by itself: a new text repaints the line and never asks for a new
+    layout (a QLabel's would, and the extra layout pass costs a second window composition)."""
+
+    def __init__(self, text: str = "", parent=None):
+        super().__init__(parent)
+        self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
+        self.setFixedHeight(self.fontMetrics().height() + 2)
+        self.setMinimumWidth(60)
+        self.text, self.color = text, None
+
+    def set_text(self, text: str, color: str | None = None) -> None:
+        if (text, color) != (self.text, self.color):
+            self.text, self.color = text, color
+            self.update()
+
+    def paintEvent(self, event) -> None:
+        painter = QPainter(self)
+        painter.setPen(QColor(self.color) if self.color else self.palette().color(QPalette.ColorRole.WindowText))
+        painter.drawText(self.rect(), Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignVCenter,
+                         self.fontMetrics().elidedText(self.text, Qt.TextElideMode.ElideRight, self.width()))
+
+
 class MonitorPanel(QGroupBox):
     """θ, φ, t and s bars; the action state, the running and selected action; fps and latency."""
 
@@ -80,10 +103,9 @@ class MonitorPanel(QGroupBox):
         self.theta = ValueBars()
         self.phi = ValueBars()
         self.time = ValueBars(["t input", "t action", "s x", "s y"])
-        self.state = QLabel()
-        self.action = QLabel()
-        self.rate = QLabel("—")
-        self.rate.setObjectName("rate")
+        self.state = TextLine()
+        self.action = TextLine()
+        self.rate = TextLine("—")
         readouts = QFormLayout()
         readouts.setVerticalSpacing(2)
         readouts.addRow(self.time)
@@ -113,11 +135,11 @@ class MonitorPanel(QGroupBox):
         shown = (out.state, out.action, out.selected)
         if shown != self._shown_state:
             self._shown_state = shown
-            self.state.setText(f"<b style='color:{STATE_COLORS[out.state]}'>{out.state.value}</b>")
-            self.action.setText(f"{out.action or '—'}  (selected: {out.selected})")
+            self.state.set_text(out.state.value, STATE_COLORS[out.state])
+            self.action.set_text(f"{out.action or '—'}  (selected: {out.selected})")
 
     def show_rate(self, fps: float, latency_p50_ms: float, latency_p95_ms: float) -> None:
         latency = "—" if math.isnan(latency_p50_ms) else f"{latency_p50_ms:.0f} / {latency_p95_ms:.0f} ms"
-        self.rate.setText(f"{fps:.0f} fps · latency {latency}")
+        self.rate.set_text(f"{fps:.0f} fps · latency {latency}")
         self.rate.setToolTip("Paints per second; input-to-display latency p50 / p95 (device frame or slider "
                              "move to the paint that shows it)")

@@ -31,7 +31,8 @@ from .viewport import SkeletonView
 
 RATE_HZ = 60
 MONITOR_EVERY = 3
-"""Ticks between refreshes of the monitors and the device status (20 Hz at 60 Hz)."""
+"""Ticks between refreshes of the selection point, the monitors and the device status (20 Hz at
+60 Hz): each costs a raster repaint of its panel before the window is composed."""
 KEY_POSE_COLOR = (0.95, 0.25, 0.2, 0.9)
 CAMERA_DISTANCE = 3.4
 FOLLOW_S = 0.3
@@ -50,7 +51,8 @@ class PerformanceTab(QWidget):
         self.figure = self.key_figure = None
         self._parents = None
         self.selection = SelectionEditor(context, editable=False)
-        self.selection.setFixedHeight(330)
+        self.selection.info.setVisible(False)  # the authoring readout of its picked model, not the selected one
+        self.selection.setFixedHeight(310)
         self.sliders = SliderPanel()
         self.monitors = MonitorPanel()
         self.devices = DevicePanel()
@@ -59,6 +61,7 @@ class PerformanceTab(QWidget):
         self.ticks, self.meter = TickClock(), FrameMeter()
         self.frames = 0
         self._unpainted: list[float] = []
+        self._drawn = False
         self._selected: str | None = None
         self._shown_key = None
         self._camera: np.ndarray | None = None
@@ -121,6 +124,9 @@ class PerformanceTab(QWidget):
             return
         dt = self.ticks.tick()
         out = session.step(dt)
+        self.frames += 1
+        if self.frames % MONITOR_EVERY == 0:  # before the figures: see _refresh_readouts
+            self._refresh_readouts()
         self.figure.set_pose(out.global_positions)
         key = session.key_pose()
         if key is not self._shown_key:
@@ -129,11 +135,8 @@ class PerformanceTab(QWidget):
             if key is not None:
                 self.key_figure.set_pose(key)
         self._follow(out.global_positions[self._pelvis], dt)
-        self.selection.set_point(session.controls.s)
         self._unpainted.extend(session.take_arrivals())
-        self.frames += 1
-        if self.frames % MONITOR_EVERY == 0:
-            self._refresh_readouts()
+        self._drawn = True
 
     def _follow(self, pelvis: np.ndarray, dt: float) -> None:
         """Ease the camera toward the pelvis over the ground (time constant FOLLOW_S)."""
@@ -144,11 +147,17 @@ class PerformanceTab(QWidget):
         self.view.follow(self._camera)
 
     def _on_frame_swapped(self) -> None:
-        self.meter.painted(self._unpainted)
-        self._unpainted = []
+        """The first composition after a tick shows its pose; others (a panel repainting) do not count."""
+        if self._drawn:
+            self._drawn = False
+            self.meter.painted(self._unpainted)
+            self._unpainted = []
 
     def _refresh_readouts(self) -> None:
+        """The selection point, monitors and device status. The selection view goes first: pyqtgraph
+        queues its repaint, so queued before the GL view's update it joins the same composition."""
         session = self.session
+        self.selection.set_point(session.controls.s)
         out = session.output
         model = session.selected_model
         if out.selected != self._selected:

@@ -110,11 +110,16 @@ def test_a_replayed_recording_drives_the_character_and_the_monitors(tab, qtbot, 
     assert np.abs(tab.session.controls.theta).max() > 0.1
     assert np.abs(tab.monitors.theta.values).max() > 0.1
     assert np.linalg.norm(tab.figure.positions - first, axis=-1).max() > 0.02
-    assert "connected" in tab.devices.status.text() and "L✓ R✓" in tab.devices.status.text()
+    assert tab.devices.status.text == "connected · hands L✓ R✓"
     summary = tab.meter.summary()
     assert summary["paints"] > 20 and summary["inputs"] > 100  # device frames carried to paints
     assert 0 < summary["latency_p50_ms"] < 500
-    assert "fps" in tab.monitors.rate.text()
+    assert "fps" in tab.monitors.rate.text
+    dialog = tab.open_calibration()  # the dialog reads the same device through the tab
+    dialog.start_capture()
+    qtbot.waitUntil(lambda: dialog.capture.counts("neutral")["right"] > 20, timeout=2000)
+    dialog.reject()
+    assert tab.calibration is None and tab.session.taps == []
 
 
 def test_record_stop_export_and_undo(tab, qtbot, tmp_path):
@@ -157,9 +162,9 @@ def test_a_device_that_goes_away_holds_the_pose_and_says_so(tab, qtbot, data_dir
     assert tab.devices.start()
     device = tab.devices.device
     qtbot.waitUntil(lambda: device.status == "disconnected", timeout=3000)  # the 0.95 s wave ended
-    qtbot.waitUntil(lambda: "disconnected" in tab.devices.status.text(), timeout=1000)
+    qtbot.waitUntil(lambda: tab.devices.status.text.startswith("disconnected"), timeout=1000)
     assert tab.session.hand_frames == frames
-    assert "3 malformed" in tab.devices.status.text()
+    assert tab.devices.counts.text == f"{frames} frames · 3 malformed · 0 dropped"
     held = tab.figure.positions.copy()
     qtbot.wait(200)
     np.testing.assert_allclose(tab.figure.positions, held)  # the pose holds at the last input

@@ -1,0 +1,152 @@
+"""Frame rate and input-to-display latency of the performance tab, driven by a replayed recording.
+
+    xvfb-run -a -s "-screen 0 1280x1024x24" .venv/bin/python benchmarks/bench_performance.py \\
+        [--project projects/demo] [--recording three-claps] [--seconds 10]
+
+Opens the project (default: projects/demo, else the small test project written to a temporary
+folder), shows the PerformanceTab at 1280x800 and drives it with a looped ReplayDevice of a real
+Leap recording for --seconds. Measured by the tab's own FrameMeter: paint intervals (fps) and,
+for every device frame, the time from its arrival on the device thread to the paint that showed
+it (GL frameSwapped). Also timed: the tab's tick (drain, hand pipeline, controller step, set the
+figures) and the GL paint, to say what limits the rate. Exits 1 when a target fails. Not part of
+the test suite.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+DATA = REPO.parent / "shared" / "data"
+RECORDINGS = DATA / "hands" / "leapjs-playback"
+TARGETS = {"fps_p50": 30.0, "latency_p95_ms": 40.0}
+
+
+def _project(path: Path | None) -> Path:
+    if path is not None:
+        return path
+    demo = REPO / "projects" / "demo"
+    if (demo / "project.json").is_file():
+        return demo
+    sys.path.insert(0, str(REPO / "tests"))
+    from small_project import write_small_project
+
+    return write_small_project(DATA, Path(tempfile.mkdtemp(prefix="bench_performance_")))
+
+
+def _stamped(function, events: list, name: str):
+    """Wrap `function` to log (name, start, end) on the monotonic clock (the devices' clock)."""
+    def wrapper(*args, **kwargs):
+        start = time.monotonic()
+        result = function(*args, **kwargs)
+        events.append((name, start, time.monotonic()))
+        return result
+
+    return wrapper
+
+
+def _stages(events: list) -> np.ndarray:
+    """Per shown frame (ms): tick, tick end -> paintGL (panels' raster paint), paintGL,
+    paintGL end -> frameSwapped (the window's composition and the buffer swap)."""
+    rows, tick, paint = [], None, None
+    for name, start, end in events:
+        if name == "tick":
+            tick, paint = (start, end), None
+        elif name == "paint" and tick is not None:
+            paint = (start, end)
+        elif name == "swap" and tick is not None and paint is not None:
+            rows.append((tick[1] - tick[0], paint[0] - tick[1], paint[1] - paint[0], start - paint[1]))
+            tick = paint = None
+    return 1000 * np.array(rows)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--project", type=Path)
+    parser.add_argument("--recording", default="three-claps", help="a name in shared/data/hands/leapjs-playback")
+    parser.add_argument("--seconds", type=float, default=10.0)
+    parser.add_argument("--size", default="1280x800", help="window size, WIDTHxHEIGHT")
+    args = parser.parse_args()
+    os.environ.setdefault("QT_QPA_PLATFORM", "xcb")
+
+    from PySide6.QtCore import QTimer
+
+    from studio.runtime.devices.replay import ReplayDevice
+    from studio.runtime.session import FrameMeter
+    from studio.ui.app import application
+    from studio.ui.context import ProjectContext
+    from studio.ui.performance_tab import PerformanceTab
+
+    app = application()
+    folder = _project(args.project)
+    context = ProjectContext()
+    context.open(folder)
+    if context.built is None:
+        raise SystemExit(f"{folder}: the project does not build")
+    tab = PerformanceTab(context)
+    width, height = (int(v) for v in args.size.split("x"))
+    tab.resize(width, height)
+    tab.show()
+    events: list = []
+    tab.tick = _stamped(tab.tick, events, "tick")
+    tab.timer.timeout.disconnect()
+    tab.timer.timeout.connect(tab.tick)
+    tab.view.paintGL = _stamped(tab.view.paintGL, events, "paint")
+    tab.view.frameSwapped.connect(lambda: events.append(("swap", time.monotonic(), time.monotonic())))
+    device = ReplayDevice(RECORDINGS / f"{args.recording}.json", loop=True)
+
+    def begin():
+        tab.devices.attach(device)
+        tab.meter = FrameMeter(window=100_000)
+        events.clear()
+        QTimer.singleShot(round(args.seconds * 1000), app.quit)
+
+    QTimer.singleShot(1000, begin)  # let the window settle first
+    app.exec()
+    device.stop()
+    summary = tab.meter.summary()
+    renderer = "?"
+    if tab.view.context() is not None:
+        tab.view.makeCurrent()
+        from OpenGL import GL
+
+        renderer = GL.glGetString(GL.GL_RENDERER).decode()
+        tab.view.doneCurrent()
+    built = context.built
+    print(f"project {folder.name}: {built.character.skeleton.num_joints} joints, {len(built.actions)} action "
+          f"models; recording {args.recording} looped for {args.seconds:.0f} s; window {args.size}; "
+          f"renderer {renderer}; load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
+    print(f"paints {summary['paints']}, device frames shown {summary['inputs']} ({tab.session.hand_frames} drained, "
+          f"{device.dropped} dropped)")
+    print(f"fps        p50 {summary['fps_p50']:6.1f}   p5 {summary['fps_p5']:6.1f}")
+    latencies = np.array(tab.meter.latencies) * 1000
+    print(f"latency ms p50 {summary['latency_p50_ms']:6.1f}   p95 {summary['latency_p95_ms']:6.1f}   "
+          f"max {latencies.max():6.1f}")
+    stages = _stages(events)
+    names = ("tick (drain, pipeline, step, figures)", "panels' raster paint", "paintGL",
+             "composition + swap")
+    for name, column in zip(names, stages.T):
+        print(f"  {name:40s} p50 {np.median(column):6.2f}  p95 {np.percentile(column, 95):6.2f} ms")
+    frame = 1000 / summary["fps_p50"]
+    pipeline = float(np.median(stages.sum(axis=1)))
+    print(f"limited by: the {1000 / tab.timer.interval():.0f} Hz timer ({frame:.1f} ms a frame, of which "
+          f"{pipeline:.1f} ms tick-to-swap at p50); latency = the wait for the next tick (0 to one frame) + "
+          f"tick-to-swap, where the software composition of the {args.size} window is the largest part")
+    failed = False
+    for key, target in TARGETS.items():
+        value = summary[key]
+        ok = value >= target if key.startswith("fps") else value <= target
+        failed |= not ok
+        sign = ">=" if key.startswith("fps") else "<="
+        print(f"{'PASS' if ok else 'FAIL'}  {key:16s} {value:7.1f}  (target {sign} {target:g})")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
