@@ -19,6 +19,7 @@ from .context import ProjectContext
 from .editor_tab import EditorTab
 from .importer import BVH_FILTER, import_files
 from .motion_panel import MotionPanel
+from .performance_tab import PerformanceTab
 from .pose_tab import PoseModelTab
 from .selection_editor import SelectionEditor
 
@@ -54,6 +55,8 @@ class MainWindow(QMainWindow):
         self.add_tab(self.action_tab, "Action models")
         self.selection_editor = SelectionEditor(self.context)
         self.add_tab(self.selection_editor, "Selection space")
+        self.performance_tab = PerformanceTab(self.context)
+        self.add_tab(self.performance_tab, "Performance")
         self.motion_panel = MotionPanel(self.context)
         self.motion_dock = self.add_dock(self.motion_panel, "Motion list", Qt.DockWidgetArea.LeftDockWidgetArea)
         self.build_label = QLabel("no project")
@@ -310,4 +313,5 @@ class MainWindow(QMainWindow):
             return
         self.settings.setValue("window/geometry", self.saveGeometry())
         self.settings.setValue("window/state", self.saveState())
+        self.performance_tab.close()  # stops a recording and the device threads
         event.accept()

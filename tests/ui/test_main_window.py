@@ -17,7 +17,9 @@ from studio.ui.main_window import MainWindow
 from studio.ui.motion_panel import motion_groups
 
 
-def test_opens_the_project_with_its_groups_and_draws_the_selected_motion(window, demo_or_small):
+def test_opens_the_project_with_its_groups_and_draws_the_selected_motion(qtbot, window, demo_or_small):
+    window.show()
+    qtbot.waitExposed(window)
     assert window.open_project(demo_or_small)
     project = window.context.project
     assert window.windowTitle() == f"{project.name}[*] — studio" and not window.isWindowModified()

@@ -68,8 +68,7 @@ def settings_file(tmp_path_factory) -> Path:
 
 @pytest.fixture
 def window(qtbot, dialogs, settings_file) -> MainWindow:
+    """A main window, not shown (tests that draw show it)."""
     window = MainWindow(QSettings(str(settings_file), QSettings.Format.IniFormat))
     qtbot.addWidget(window)
-    window.show()
-    qtbot.waitExposed(window)
     return window
