@@ -81,8 +81,9 @@ class PerformanceTab(QWidget):
         self.takes.reset_requested.connect(self.reset_character)
         self.takes.replay_requested.connect(self.replay_take)
         self.takes.export_requested.connect(self._on_export_requested)
-        QShortcut(QKeySequence(Qt.Key.Key_Space), self, self.execute,
-                  context=Qt.ShortcutContext.WidgetWithChildrenShortcut)
+        self.space = QShortcut(QKeySequence(Qt.Key.Key_Space), self)
+        self.space.setContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)  # only while the tab has focus
+        self.space.activated.connect(self.execute)
         context.project_opened.connect(self._on_project_opened)
         context.built_changed.connect(self._on_built_changed)
         if context.project is not None:

@@ -169,3 +169,25 @@ def test_a_device_that_goes_away_holds_the_pose_and_says_so(tab, qtbot, data_dir
     qtbot.wait(200)
     np.testing.assert_allclose(tab.figure.positions, held)  # the pose holds at the last input
     assert tab.session.output.state is ActionState.IDLE
+
+
+def test_space_executes_a_walk_that_moves_the_character_and_reset_brings_it_back(tab, qtbot):
+    run = manual_ticks(tab, dt=1 / 30)
+    tab.selection.clicked.emit(0.5, 0.0)  # the walk, as a click in the selection space
+    run(1)
+    with qtbot.waitActive(tab):
+        tab.activateWindow()
+    tab.view.setFocus()
+    qtbot.keyClick(tab.view, Qt.Key.Key_Space)
+    assert tab.session.manual.pending_execute
+    states = []
+    for _ in range(200):
+        out = run(1)
+        states.append(out.state)
+        if out.state is ActionState.IDLE:
+            break
+    assert out.selected == "walk" and states[0] is ActionState.EXECUTING and out.state is ActionState.IDLE
+    assert np.linalg.norm(out.position[[0, 2]]) > 0.3  # one stride moved the character
+    qtbot.mouseClick(tab.takes.reset, Qt.MouseButton.LeftButton)
+    out = run(1)
+    assert np.allclose(out.position, 0.0) and out.yaw == 0.0
