@@ -134,10 +134,16 @@ def main() -> int:
     for name, column in zip(names, stages.T):
         print(f"  {name:40s} p50 {np.median(column):6.2f}  p95 {np.percentile(column, 95):6.2f} ms")
     frame = 1000 / summary["fps_p50"]
-    pipeline = float(np.median(stages.sum(axis=1)))
-    print(f"limited by: the {1000 / tab.timer.interval():.0f} Hz timer ({frame:.1f} ms a frame, of which "
-          f"{pipeline:.1f} ms tick-to-swap at p50); latency = the wait for the next tick (0 to one frame) + "
-          f"tick-to-swap, where the software composition of the {args.size} window is the largest part")
+    medians = np.median(stages, axis=0)
+    pipeline = float(medians.sum())
+    largest = names[int(np.argmax(medians))]
+    if pipeline < 0.8 * frame:
+        print(f"limited by: the {1000 / tab.timer.interval():.0f} Hz timer (tick-to-swap {pipeline:.1f} ms of each "
+              f"{frame:.1f} ms frame)")
+    else:
+        print(f"limited by: the work of a frame, tick-to-swap {pipeline:.1f} ms of each {frame:.1f} ms, most of it "
+              f"{largest} ({medians.max():.1f} ms)")
+    print("latency = the wait for the next tick (0 to one frame) + tick-to-swap")
     failed = False
     for key, target in TARGETS.items():
         value = summary[key]

@@ -8,6 +8,7 @@ Monitors and the device status refresh every few ticks; nothing is rebuilt per f
 from __future__ import annotations
 
 import shutil
+import time
 from pathlib import Path
 
 import numpy as np
@@ -36,6 +37,8 @@ MONITOR_EVERY = 3
 KEY_POSE_COLOR = (0.95, 0.25, 0.2, 0.9)
 CAMERA_DISTANCE = 3.4
 FOLLOW_S = 0.3
+IDLE_S = 0.5
+"""With no paint for this long the rate readout says the character is still."""
 
 
 class PerformanceTab(QWidget):
@@ -128,24 +131,33 @@ class PerformanceTab(QWidget):
         self.frames += 1
         if self.frames % MONITOR_EVERY == 0:  # before the figures: see _refresh_readouts
             self._refresh_readouts()
-        self.figure.set_pose(out.global_positions)
+        changed = not np.array_equal(out.global_positions, self.figure.positions)
+        if changed:
+            self.figure.set_pose(out.global_positions)
         key = session.key_pose()
         if key is not self._shown_key:
+            changed = True
             self._shown_key = key
             self.key_figure.set_visible(key is not None)
             if key is not None:
                 self.key_figure.set_pose(key)
-        self._follow(out.global_positions[self._pelvis], dt)
-        self._unpainted.extend(session.take_arrivals())
-        self._drawn = True
+        changed |= self._follow(out.global_positions[self._pelvis], dt)
+        arrivals = session.take_arrivals()
+        if changed:  # else nothing is painted: a still character costs no GL frame
+            self._unpainted.extend(arrivals)
+            self._drawn = True
 
-    def _follow(self, pelvis: np.ndarray, dt: float) -> None:
-        """Ease the camera toward the pelvis over the ground (time constant FOLLOW_S)."""
+    def _follow(self, pelvis: np.ndarray, dt: float) -> bool:
+        """Ease the camera toward the pelvis over the ground (time constant FOLLOW_S); True if it moved."""
         if self._camera is None:
             self._camera = pelvis.copy()
         else:
-            self._camera += (pelvis - self._camera) * min(1.0, dt / FOLLOW_S)
+            step = (pelvis - self._camera) * min(1.0, dt / FOLLOW_S)
+            if np.abs(step).max() < 1e-5:
+                return False
+            self._camera += step
         self.view.follow(self._camera)
+        return True
 
     def _on_frame_swapped(self) -> None:
         """The first composition after a tick shows its pose; others (a panel repainting) do not count."""
@@ -167,7 +179,10 @@ class PerformanceTab(QWidget):
             self.sliders.set_phi_names(names)
             self.monitors.phi.set_names(names + [f"φ{j + 1}" for j in range(len(names), len(self.sliders.phi))])
         self.monitors.show_step(session.controls, out, model.n_phi)
-        self.monitors.show_rate(self.meter.fps(), self.meter.latency_ms(50), self.meter.latency_ms(95))
+        if self.meter.paints and time.monotonic() - self.meter.paints[-1] > IDLE_S:
+            self.monitors.rate.set_text("still: nothing to repaint")
+        else:
+            self.monitors.show_rate(self.meter.fps(), self.meter.latency_ms(50), self.meter.latency_ms(95))
         self.devices.refresh(session.driver.pipeline.tracked if session.device is not None else None)
         if session.playback is None and self.takes.message.text().startswith("Replaying"):
             self.takes.message.setText("Replay finished.")
