@@ -231,6 +231,8 @@ class PerformanceTab(QWidget):
     def replay_take(self, index: int) -> None:
         """Replay a take's controls from the start at real speed."""
         record = self.context.project.performance.takes[index]
+        if self.session is None:
+            return
         if "controls" not in record:
             self.takes.message.setText(f"{record['file']} has no controls file to replay.")
             return
@@ -281,7 +283,9 @@ class PerformanceTab(QWidget):
         self.takes.set_takes(self.context.project.performance.takes)
 
     def _on_built_changed(self) -> None:
-        built = self.context.built
+        """New models (any edit rebuilds them): a new session, where the character stands and the
+        sliders kept."""
+        built, old = self.context.built, self.session
         if self.recording:
             self.stop_recording()
         controller = built.controller()
@@ -295,10 +299,24 @@ class PerformanceTab(QWidget):
         n_phi = max(a.n_phi for a in built.actions)
         self.sliders.set_models(theta_names, n_phi)
         self.monitors.set_models(theta_names, [f"φ{j + 1}" for j in range(n_phi)])
-        self._selected = self._shown_key = self._camera = None
+        if old is not None:
+            controller.reset(old.controller.position, old.controller.yaw)
+            self._carry_inputs(old.manual, self.session.manual)
+        else:
+            self._camera = None
+        self._selected = self._shown_key = None
         self._pelvis = built.features.pelvis
         self.ticks.restart()
         self.tick()
+
+    def _carry_inputs(self, old, new) -> None:
+        """The slider and selection inputs into the new session, as far as the new models have them."""
+        for name in ("theta", "phi"):
+            values, kept = getattr(new, name), getattr(old, name)
+            n = min(len(values), len(kept))
+            values[:n] = kept[:n]
+        new.s[:] = old.s
+        self.sliders.set_values(new.theta, new.phi)
 
     def _set_figures(self, built) -> None:
         parents = built.character.skeleton.parents

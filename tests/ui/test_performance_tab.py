@@ -188,6 +188,12 @@ def test_space_executes_a_walk_that_moves_the_character_and_reset_brings_it_back
             break
     assert out.selected == "walk" and states[0] is ActionState.EXECUTING and out.state is ActionState.IDLE
     assert np.linalg.norm(out.position[[0, 2]]) > 0.3  # one stride moved the character
+    tab.sliders.theta[2].setValue(40)
+    tab.context.rebuild()  # an edit elsewhere rebuilds the models: a new session, same place and inputs
+    rebuilt = run(1)
+    np.testing.assert_allclose(rebuilt.position, out.position)
+    assert rebuilt.yaw == out.yaw and tab.session.controls.theta[2] == pytest.approx(0.4)
+    assert tab.sliders.theta[2].value() == 40
     qtbot.mouseClick(tab.takes.reset, Qt.MouseButton.LeftButton)
     out = run(1)
     assert np.allclose(out.position, 0.0) and out.yaw == 0.0
