@@ -214,7 +214,8 @@ def import_motions(project: Project, paths: Sequence[str | Path], copy: bool = F
             result.errors.append((str(path), "; ".join(error.reasons)))
             continue
         except bvh.BVHError as error:
-            result.errors.append((str(path), error.message if error.line is None else f"line {error.line}: {error.message}"))
+            where = "" if error.line is None else f"line {error.line}: "
+            result.errors.append((str(path), where + error.message))
             continue
         except OSError as error:
             result.errors.append((str(path), f"cannot copy: {error.strerror or error}"))

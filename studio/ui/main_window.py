@@ -20,10 +20,10 @@ from .editor_tab import EditorTab
 from .importer import BVH_FILTER, import_files
 from .motion_panel import MotionPanel
 from .performance_tab import PerformanceTab
+from .recent import RecentProjects
 from .pose_tab import PoseModelTab
 from .selection_editor import SelectionEditor
 
-RECENT_KEY, RECENT_LIMIT = "recent_projects", 8
 COPY_KEY = "import/copy_into_project"
 STATUS_MS = 8000
 
@@ -110,7 +110,7 @@ class MainWindow(QMainWindow):
         self._action(file, "&New Project…", self.new_project, QKeySequence.StandardKey.New)
         self._action(file, "&Open Project…", self.open_dialog, QKeySequence.StandardKey.Open)
         self.recent_menu = file.addMenu("Open &Recent")
-        self.recent_menu.aboutToShow.connect(self._fill_recent)
+        self.recent = RecentProjects(self.settings, self.recent_menu, self.open_project)
         self.save_action = self._action(file, "&Save", self.save, QKeySequence.StandardKey.Save)
         self.save_as_action = self._action(file, "Save &As…", self.save_as, QKeySequence.StandardKey.SaveAs)
         file.addSeparator()
@@ -141,24 +141,6 @@ class MainWindow(QMainWindow):
         for action in (self.save_action, self.save_as_action, self.import_action):
             action.setEnabled(enabled)
 
-    def _fill_recent(self) -> None:
-        self.recent_menu.clear()
-        for path in self.recent_projects():
-            action = self.recent_menu.addAction(path)
-            action.setEnabled(project_file(path).is_file())
-            action.triggered.connect(lambda checked=False, p=path: self.open_project(Path(p)))
-        if self.recent_menu.isEmpty():
-            self.recent_menu.addAction("(none)").setEnabled(False)
-
-    def recent_projects(self) -> list[str]:
-        value = self.settings.value(RECENT_KEY, [])
-        return [value] if isinstance(value, str) else list(value or [])
-
-    def _remember(self, folder: Path) -> None:
-        entry = str(Path(folder).absolute())
-        recent = [entry] + [p for p in self.recent_projects() if p != entry]
-        self.settings.setValue(RECENT_KEY, recent[:RECENT_LIMIT])
-
     # --- files ----------------------------------------------------------------------------------
 
     def open_dialog(self) -> None:
@@ -179,7 +161,7 @@ class MainWindow(QMainWindow):
             except ProjectError as error:
                 QMessageBox.critical(self, "Cannot recover the autosave", f"{side}\n\n{error}")
             else:
-                self._remember(folder)
+                self.recent.remember(folder)
                 self.status(f"Recovered unsaved changes from {side}")
                 return True
         elif side is not None:
@@ -189,7 +171,7 @@ class MainWindow(QMainWindow):
         except (ProjectError, OSError) as error:
             QMessageBox.critical(self, "Cannot open project", f"{project_file(path)}\n\n{error}")
             return False
-        self._remember(folder)
+        self.recent.remember(folder)
         return True
 
     def _offer_recovery(self, side: Path) -> bool:
@@ -215,7 +197,7 @@ class MainWindow(QMainWindow):
         except (ProjectError, OSError) as error:
             QMessageBox.critical(self, "Cannot create project", f"{folder}\n\n{error}")
             return False
-        self._remember(Path(folder))
+        self.recent.remember(Path(folder))
         return True
 
     def save(self) -> bool:
@@ -241,7 +223,7 @@ class MainWindow(QMainWindow):
         except (ProjectError, OSError) as error:
             QMessageBox.critical(self, "Cannot save", f"{target}\n\n{error}")
             return False
-        self._remember(Path(folder))
+        self.recent.remember(Path(folder))
         self._on_project_opened()
         self.status(f"Saved {file}")
         return True

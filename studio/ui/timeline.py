@@ -11,6 +11,7 @@ import pyqtgraph as pg
 from PySide6.QtCore import QElapsedTimer, QSignalBlocker, Qt, QTimer
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSpinBox, QStyle, QVBoxLayout, QWidget
 
+from studio.motion.bvh import BVHError
 from studio.project import ProjectError, commands
 
 from .context import ProjectContext
@@ -154,7 +155,10 @@ class TimelineView(QWidget):
             for item in (self.trim, self.key, self.playhead, self.poses):
                 item.setVisible(False)
             return
-        positions = self.context.positions(motion_id)
+        try:
+            positions = self.context.positions(motion_id)
+        except (BVHError, OSError):  # an unreadable file: the viewport says why
+            return self._on_motion_selected(None)
         frame_time = self.context.motion(motion_id).frame_time
         speed = np.linalg.norm(np.diff(positions, axis=0), axis=-1).mean(axis=1) / frame_time
         frames = len(positions)
@@ -189,7 +193,7 @@ class TimelineView(QWidget):
         with QSignalBlocker(self.playhead), QSignalBlocker(self.frame_box):
             self.playhead.setValue(frame)
             self.frame_box.setValue(frame)
-        if self.motion_id is not None:
+        if self.motion_id is not None and self.plot.isEnabled():
             seconds = frame * self.context.motion(self.motion_id).frame_time
             self.time_label.setText(f"{seconds:6.2f} s")
 

@@ -117,7 +117,7 @@ def test_recent_projects_and_the_window_layout_live_in_qsettings(qtbot, window, 
     qtbot.addWidget(again)
     again.show()
     assert not again.motion_dock.isVisible()  # the dock layout came back
-    again._fill_recent()
+    again.recent.fill()
     assert [a.text() for a in again.recent_menu.actions()] == [str(folder)]
     assert "recent" not in (folder / "project.json").read_text()
 

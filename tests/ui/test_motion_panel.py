@@ -173,3 +173,16 @@ def test_scrubbing_moves_the_playhead(jab):
     np.testing.assert_allclose(jab.figure.positions, context.positions("jab1")[34])
     timeline.frame_box.setValue(90)
     assert context.frame == 90 and timeline.playhead.value() == 90
+
+
+def test_an_unreadable_motion_file_is_named_and_nothing_breaks(jab, tmp_path):
+    messages = []
+    jab.context.message.connect(messages.append)
+    bad = tmp_path / "cut.bvh"
+    bad.write_text(jab.context.project.motion_path("walk0").read_text()[:3000])  # cut inside the header
+    jab.context.project.set_motion_path("walk0", bad.name)
+    jab.context.select_motion("walk0")
+    assert not jab.editor.timeline.plot.isEnabled() and not jab.figure.joints.visible()
+    assert messages and messages[-1].startswith(f"{bad}, line ")
+    jab.context.select_motion("jab1")  # the others still show
+    assert jab.editor.timeline.plot.isEnabled() and jab.figure.joints.visible()
