@@ -27,7 +27,26 @@ def factories():
 
 
 def test_every_mutator_has_a_command_and_every_command_is_tested():
-    assert factories() == {e[0] for e in EDITS} | {"delete_motion"}
+    assert factories() == {e[0] for e in EDITS} | {"delete_motion", "assignment_command", "component_count_command"}
+
+
+def test_pinning_a_dof_to_a_taken_component_unpins_the_other_in_one_step(project, stack):
+    assert project.pose_model.assignment == {"right_x": 0, "right_y": 2}
+    stack.push(commands.assignment_command(project, None, 0, "right_z"))
+    assert project.pose_model.assignment == {"right_y": 2, "right_z": 0}
+    assert len(stack) == 1
+    stack.undo()
+    assert project.pose_model.assignment == {"right_x": 0, "right_y": 2}
+    assert commands.assignment_command(project, None, 0, "right_x") is None  # nothing would change
+
+
+def test_fewer_components_unpin_the_dofs_of_the_ones_that_go(project, stack):
+    stack.push(commands.component_count_command(project, None, 2))
+    assert (project.pose_model.k, project.pose_model.assignment) == (2, {"right_x": 0})
+    stack.undo()
+    assert (project.pose_model.k, project.pose_model.assignment) == (6, {"right_x": 0, "right_y": 2})
+    stack.push(commands.component_count_command(project, "punch", 1))
+    assert project.action_model("punch").assignment == {} and project.action_model("punch").components == 1
 
 
 @pytest.mark.parametrize("name, args", [e[:2] for e in EDITS], ids=[f"{e[0]}{e[1]}" for e in EDITS])

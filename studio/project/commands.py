@@ -394,3 +394,28 @@ def remove_take(project: Project, index: int) -> Command:
     record = dict(project.performance.takes[index])
     return Call(f"Remove take {record['file']}", lambda: project.remove_take(index),
                 lambda: project.add_take(record, index))
+
+
+def _spec(project: Project, model: str | None):
+    return project.pose_model if model is None else project.action_model(model)
+
+
+def assignment_command(project: Project, model: str | None, component: int, dof: str | None) -> Command | None:
+    """Pin `dof` to `component` (None: give the component back to Eq. 4), first unpinning any other
+    DOF pinned to it; None when nothing would change."""
+    pinned = _spec(project, model).assignment
+    steps = [set_assignment(project, model, d, None) for d, c in pinned.items() if c == component and d != dof]
+    if dof is not None and pinned.get(dof) != component:
+        steps.append(set_assignment(project, model, dof, component))
+    if len(steps) <= 1:
+        return steps[0] if steps else None
+    return Macro(f"Assign {dof or 'auto'} to PC{component + 1}", steps)
+
+
+def component_count_command(project: Project, model: str | None, count: int) -> Command:
+    """Set k (pose model, `model` None) or n' (action model), first unpinning DOFs pinned to the
+    components that go away."""
+    pinned = _spec(project, model).assignment
+    change = set_pose_k(project, count) if model is None else set_components(project, model, count)
+    steps = [set_assignment(project, model, d, None) for d, c in pinned.items() if c >= count]
+    return Macro(change.text, steps + [change]) if steps else change

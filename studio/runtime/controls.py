@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -137,3 +138,10 @@ def read_controls_jsonl(
             raise ValueError(f"{path}:{number}: {error}") from None
         steps.append((dt, controls))
     return steps
+
+
+def write_controls_jsonl(path: str | Path, steps: Iterable[tuple[float, Controls]]) -> None:
+    """Write (dt, Controls) steps as a controls file that `read_controls_jsonl` reads back."""
+    with Path(path).open("w", encoding="utf-8", newline="\n") as handle:
+        for dt, controls in steps:
+            handle.write(json.dumps({"dt": float(dt), **controls.to_dict()}) + "\n")

@@ -10,7 +10,6 @@ Times are `time.monotonic` seconds, the devices' clock.
 """
 from __future__ import annotations
 
-import json
 import math
 import time
 from collections import deque
@@ -24,7 +23,7 @@ from studio.motion import bvh
 
 from .calibration import Calibration, calibrate_hand
 from .controller import ActionState, CharacterPose, Controller
-from .controls import Controls
+from .controls import Controls, write_controls_jsonl
 from .devices.replay import write_hand_stream
 from .hands import SIDES, HandFrame
 from .performer import HandDriver, Take
@@ -199,13 +198,6 @@ class TakeRecorder:
             write_hand_stream(folder / f"{stem}.hands.jsonl", self.frames)
             record["hands"] = f"{TAKES}/{stem}.hands.jsonl"
         return record
-
-
-def write_controls_jsonl(path: str | Path, steps: Iterable[tuple[float, Controls]]) -> None:
-    """Write (dt, Controls) steps as a controls file that `read_controls_jsonl` reads back."""
-    with Path(path).open("w", encoding="utf-8", newline="\n") as handle:
-        for dt, controls in steps:
-            handle.write(json.dumps({"dt": float(dt), **controls.to_dict()}) + "\n")
 
 
 def next_take_stem(folder: Path, prefix: str = "take") -> str:

@@ -14,7 +14,7 @@ from studio.model.assignment import ACTION_DOFS
 from studio.project import commands
 
 from .component_preview import (
-    KEY_POSE_COLOR, ComponentPreview, ComponentTable, FigureRow, assignment_command, component_count_command,
+    KEY_POSE_COLOR, ComponentPreview, ComponentTable, FigureRow,
     component_titles,
 )
 from .context import ProjectContext
@@ -233,13 +233,13 @@ class ActionModelTab(QWidget):
             self.context.push(command)
 
     def _on_components(self, count: int) -> None:
-        self._push(component_count_command(self.context.project, self.model_name, count))
+        self._push(commands.component_count_command(self.context.project, self.model_name, count))
 
     def _on_moves_body(self, moves: bool) -> None:
         self._push(commands.set_moves_body(self.context.project, self.model_name, moves))
 
     def _on_assignment(self, component: int, dof: str | None) -> None:
-        self._push(assignment_command(self.context.project, self.model_name, component, dof))
+        self._push(commands.assignment_command(self.context.project, self.model_name, component, dof))
 
     def _on_no_return_dragged(self) -> None:
         """Live preview through the mutator; the press value is kept for the one command on release."""

@@ -3,7 +3,6 @@
 `FigureRow`: a GL view with poses side by side on the ground. `ComponentPreview`: for every
 component its pose at θ_j = −1, 0, +1 (the original's Figures 4 and 5) and a sweep slider for the
 selected one. `ComponentTable`: explained variance, hand DOF (editable), w_min, w_max, |ΔC|.
-`assignment_command` / `component_count_command`: the edits those widgets ask for, as one step.
 """
 from __future__ import annotations
 
@@ -18,8 +17,6 @@ from PySide6.QtWidgets import (
 )
 
 from studio.model.features import FeatureSpace
-from studio.project import Project
-from studio.project.commands import Command, Macro, set_assignment, set_components, set_pose_k
 
 from .viewport import SkeletonView, StickFigure
 
@@ -330,28 +327,3 @@ class ComponentTable(QTableWidget):
             self.combos.append(combo)
         self.resizeColumnsToContents()
         self.selectRow(min(max(selected, 0), model.pca.k - 1))
-
-
-def _spec(project: Project, model: str | None):
-    return project.pose_model if model is None else project.action_model(model)
-
-
-def assignment_command(project: Project, model: str | None, component: int, dof: str | None) -> Command | None:
-    """Pin `dof` to `component` (None: give the component back to Eq. 4), first unpinning any other
-    DOF pinned to it; None when nothing would change."""
-    pinned = _spec(project, model).assignment
-    steps = [set_assignment(project, model, d, None) for d, c in pinned.items() if c == component and d != dof]
-    if dof is not None and pinned.get(dof) != component:
-        steps.append(set_assignment(project, model, dof, component))
-    if len(steps) <= 1:
-        return steps[0] if steps else None
-    return Macro(f"Assign {dof or 'auto'} to PC{component + 1}", steps)
-
-
-def component_count_command(project: Project, model: str | None, count: int) -> Command:
-    """Set k (pose model, `model` None) or n' (action model), first unpinning DOFs pinned to the
-    components that go away."""
-    pinned = _spec(project, model).assignment
-    change = set_pose_k(project, count) if model is None else set_components(project, model, count)
-    steps = [set_assignment(project, model, d, None) for d, c in pinned.items() if c >= count]
-    return Macro(change.text, steps + [change]) if steps else change

@@ -12,8 +12,7 @@ from PySide6.QtWidgets import (
 from studio.model.assignment import POSE_DOFS
 from studio.project import commands
 
-from .component_preview import ComponentPreview, ComponentTable, assignment_command, component_count_command, \
-    component_titles
+from .component_preview import ComponentPreview, ComponentTable, component_titles
 from .context import ProjectContext
 
 BAR = (110, 150, 220)
@@ -156,10 +155,10 @@ class PoseModelTab(QWidget):
             self._push(steps[0] if len(steps) == 1 else commands.Macro(f"Remove {len(steps)} poses", steps))
 
     def _on_k(self, k: int) -> None:
-        self._push(component_count_command(self.context.project, None, k))
+        self._push(commands.component_count_command(self.context.project, None, k))
 
     def _on_assignment(self, component: int, dof: str | None) -> None:
-        self._push(assignment_command(self.context.project, None, component, dof))
+        self._push(commands.assignment_command(self.context.project, None, component, dof))
 
     def _on_row_selected(self) -> None:
         if self.table.currentRow() >= 0:
