@@ -5,8 +5,9 @@ from __future__ import annotations
 import math
 
 from PySide6.QtCore import QSignalBlocker, Qt, Signal
-from PySide6.QtWidgets import (QButtonGroup, QCheckBox, QDial, QFormLayout, QGroupBox, QHBoxLayout, QPushButton,
-                               QRadioButton, QSpinBox, QTreeWidget, QTreeWidgetItem, QVBoxLayout, QWidget)
+from PySide6.QtWidgets import (QButtonGroup, QCheckBox, QDial, QFormLayout, QGroupBox, QHBoxLayout, QHeaderView,
+                               QPushButton, QRadioButton, QSpinBox, QTreeWidget, QTreeWidgetItem, QVBoxLayout,
+                               QWidget)
 
 from studio.model.character import facing_yaw
 from studio.motion.bvh import BVHError
@@ -105,6 +106,11 @@ class MotionPanel(QWidget):
         self.tree.setHeaderLabels(["motion", "frames", "key"])
         self.tree.setRootIsDecorated(True)
         self.tree.setUniformRowHeights(True)
+        header = self.tree.header()
+        header.setStretchLastSection(False)
+        header.setSectionResizeMode(0, QHeaderView.ResizeMode.Stretch)  # long ids elide, frames and key stay
+        for column in (1, 2):
+            header.setSectionResizeMode(column, QHeaderView.ResizeMode.ResizeToContents)
         self.import_button = QPushButton("Import motions…")
         self.remove_button = QPushButton("Remove")
         self.remove_button.setToolTip("Remove the motion, its pose examples and its place in action models")
@@ -192,7 +198,6 @@ class MotionPanel(QWidget):
                     child = QTreeWidgetItem(group, [motion_id, str(stop - start), "" if key is None else str(key)])
                     child.setData(0, ID_ROLE, motion_id)
                 group.setExpanded(True)
-        self.tree.resizeColumnToContents(0)
 
     def _show_current(self) -> None:
         """Make the tree's current row one of the selected motion's."""
