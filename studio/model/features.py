@@ -18,7 +18,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from .character import Character, yaw_matrix
-from .legs import _cross, _unit, aim_rotation, bone_frame, solve_knee, swivel_angle
+from .legs import _unit, aim_rotation, bone_frame, solve_knee, swivel_angle
 
 EULER = "YZX"
 SIDES = ("l", "r")

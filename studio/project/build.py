@@ -17,7 +17,8 @@ from studio.model.selection import SelectionSpace
 from studio.motion import bvh
 from studio.motion.motion import Motion
 from studio.motion.roles import RoleError, detect_roles
-from studio.motion.units import KNOWN_UNITS, estimate_scale
+from studio.motion.skeleton import Skeleton
+from studio.motion.units import estimate_scale
 from studio.runtime.calibration import Calibration
 from studio.runtime.controller import Controller, ControllerSettings
 from studio.runtime.performer import HandDriver
@@ -98,23 +99,29 @@ class _Motions:
         return _load_motion(str(path), stat.st_mtime_ns, stat.st_size)
 
 
-def _character(project, motions: _Motions) -> Character:
+def make_character(project, skeleton: Skeleton) -> Character:
+    """The character `skeleton` makes with the project's joint-role overrides and scale
+    ("auto": estimated from its proportions). Raises RoleError when its roles are not found."""
+    spec = project.character
+    roles = detect_roles(skeleton, spec.joint_roles or None)
+    scale = estimate_scale(skeleton, roles, None if spec.scale == "auto" else spec.scale)
+    return Character(skeleton, roles, scale.metres_per_unit)
+
+
+def project_character(project) -> Character | None:
+    """The project's character: its skeleton file's, else its first motion's; None with neither.
+    Raises ModelError when its roles cannot be found, BVHError for a bad file."""
     spec = project.character
     if spec.skeleton is not None:
         skeleton = bvh.load(project.path(spec.skeleton)).skeleton
     elif project.motions:
-        skeleton = motions(project.motions[0].id).skeleton
+        skeleton = _Motions(project)(project.motions[0].id).skeleton
     else:
-        raise ModelError("the project has no skeleton and no motions")
+        return None
     try:
-        roles = detect_roles(skeleton, spec.joint_roles or None)
+        return make_character(project, skeleton)
     except RoleError as error:
         raise ModelError(f"character: {error}") from None
-    if isinstance(spec.scale, str):
-        scale = estimate_scale(skeleton, roles).metres_per_unit if spec.scale == "auto" else KNOWN_UNITS[spec.scale]
-    else:
-        scale = float(spec.scale)
-    return Character(skeleton, roles, scale)
 
 
 def _local(character: Character, motion: Motion, clip, frames: np.ndarray, start: int):
@@ -130,7 +137,9 @@ def build_project(project, progress: Callable[[float, str], None] | None = None)
     report = progress or (lambda fraction, message: None)
     motions = _Motions(project)
     report(0.0, "loading the character")
-    character = _character(project, motions)
+    character = project_character(project)
+    if character is None:
+        raise ModelError("the project has no skeleton and no motions")
     for clip in project.motions:
         motion = motions(clip.id)
         if not motion.skeleton.same_layout(character.skeleton):

@@ -29,10 +29,9 @@ from studio.motion import bvh
 from studio.motion.motion import Motion
 from studio.motion.roles import RoleError, detect_roles
 from studio.motion.skeleton import Skeleton
-from studio.motion.units import estimate_scale
 
 from . import commands
-from .build import _character, _Motions
+from .build import make_character, project_character
 from .commands import Command
 from .parts import MotionClip
 from .project import Project
@@ -50,14 +49,6 @@ class ImportRefused(ValueError):
     def __init__(self, path: str | Path, reasons: Sequence[str]) -> None:
         self.path, self.reasons = str(path), list(reasons)
         super().__init__(f"{self.path}: " + "; ".join(self.reasons))
-
-
-def project_character(project: Project) -> Character | None:
-    """The character motions must match (the skeleton file, else the first motion's); None when the
-    project has neither. Raises ModelError when its roles cannot be found, BVHError for a bad file."""
-    if project.character.skeleton is None and not project.motions:
-        return None
-    return _character(project, _Motions(project))
 
 
 def _listed(names: Sequence[str]) -> str:
@@ -119,15 +110,6 @@ def skeleton_differences(character: Character, skeleton: Skeleton,
     return reasons
 
 
-def new_character(project: Project, skeleton: Skeleton) -> Character:
-    """The character ``skeleton`` makes with the project's role overrides and scale (the first import
-    of a project with no skeleton). Raises RoleError when its roles are not found."""
-    spec = project.character
-    roles = detect_roles(skeleton, spec.joint_roles or None)
-    scale = estimate_scale(skeleton, roles, None if spec.scale == "auto" else spec.scale)
-    return Character(skeleton, roles, scale.metres_per_unit)
-
-
 def relative_path(folder: Path, file: Path) -> str:
     """``file`` as the project stores it: relative to ``folder``, with forward slashes."""
     return Path(os.path.relpath(Path(file).absolute(), Path(folder).absolute())).as_posix()
@@ -179,7 +161,7 @@ def read_checked(project: Project, path: Path, character: Character | None) -> t
         raise ImportRefused(path, ["the file has no frames"])
     if character is None:
         try:
-            return motion, new_character(project, motion.skeleton)
+            return motion, make_character(project, motion.skeleton)
         except RoleError as error:
             raise ImportRefused(path, [str(error)]) from None
     reasons = skeleton_differences(character, motion.skeleton)
