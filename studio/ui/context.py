@@ -56,6 +56,7 @@ class ProjectContext(QObject):
         self._positions: tuple = (None, None, None)
         self._rebuild_timer = QTimer(self, singleShot=True, interval=self.REBUILD_DELAY_MS)
         self._rebuild_timer.timeout.connect(self.rebuild)
+        self._built_inputs: dict | None = None
 
     # --- the document ---------------------------------------------------------------------------
 
@@ -179,6 +180,7 @@ class ProjectContext(QObject):
         self._rebuild_timer.start()
 
     def rebuild(self) -> None:
+        self._built_inputs = _model_inputs(self.project)
         try:
             self.built = self.project.build()
         except (ValueError, OSError) as error:
@@ -191,8 +193,17 @@ class ProjectContext(QObject):
         if self.current_motion is not None and self.current_motion not in {c.id for c in self.project.motions}:
             self.select_motion(None)
         self.project_changed.emit()
-        self.schedule_rebuild()
+        if _model_inputs(self.project) != self._built_inputs:  # a take, a label or notes need no rebuild
+            self.schedule_rebuild()
 
     def _on_renamed(self, old: str, new: str) -> None:
         if self.current_motion == old:
             self.current_motion = new
+
+
+def _model_inputs(project: Project) -> dict:
+    """What the built models depend on: the project without its takes, labels and notes."""
+    data = project.to_dict()
+    data["performance"] = {k: v for k, v in data["performance"].items() if k != "takes"}
+    data["motions"] = [{k: v for k, v in clip.items() if k not in ("label", "notes")} for clip in data["motions"]]
+    return data
