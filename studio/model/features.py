@@ -83,9 +83,9 @@ class FeatureSpace:
         self.leg_frames = [bone_frame(offsets[joints], np.array([self.knee_forward[s][i] for s in SIDES]))[0]
                            for i, joints in enumerate((self.knees, self.ankles))]
         self.ref_ankles = np.stack([self.ref_ankle[s] for s in SIDES])
-        below = [j for j in self.generic if set(self._path(-1, j)) & set(self.ankles.tolist())]
-        self.above_legs = [j for j in self.generic if j not in below]
-        self.below_legs = below
+        below = [j for j in self.generic if set(self._path(-1, j)) & leg_joints]  # after the leg IK
+        self.above_legs = self._levels([j for j in self.generic if j not in below])
+        self.below_legs = self._levels(below)
         n = 3 * len(self.joints)
         self.layout = {"pelvis_position": slice(0, 3), "pelvis_rotation": slice(3, 6)}
         for i, s in enumerate(SIDES):
@@ -94,6 +94,12 @@ class FeatureSpace:
             self.layout[f"knee_{s}_swivel"] = slice(18 + i, 19 + i)
         self.layout["joint_rotations"] = slice(20, 20 + n)
         self.size = 20 + n
+
+    def _levels(self, joints: list[int]) -> list[np.ndarray]:
+        """`joints` grouped by depth in the hierarchy (parents before children), so each group's
+        forward kinematics is one batched step."""
+        depth = {j: len(self._path(-1, j)) for j in joints}
+        return [np.array([j for j in joints if depth[j] == d]) for d in sorted(set(depth.values()))]
 
     def _path(self, top: int, joint: int) -> list[int]:
         """Joints strictly between `top` and `joint` on the chain (top = -1: the whole chain)."""
@@ -184,13 +190,13 @@ class FeatureSpace:
         pose = Pose(positions, world, local)
         return pose[0] if single else pose
 
-    def _chain(self, joints, positions, world, local) -> None:
-        """Forward kinematics of `joints` (file order) from their parents' world transforms."""
+    def _chain(self, levels, positions, world, local) -> None:
+        """Forward kinematics of joint groups (from `_levels`) from their parents' world transforms."""
         parents, offsets = self.character.skeleton.parents, self.character.rest_translations
-        for j in joints:
-            p = parents[j]
-            world[:, j] = world[:, p] @ local[:, j]
-            positions[:, j] = positions[:, p] + world[:, p] @ offsets[j]
+        for joints in levels:
+            p = parents[joints]
+            world[:, joints] = world[:, p] @ local[:, joints]
+            positions[:, joints] = positions[:, p] + np.einsum("njab,jb->nja", world[:, p], offsets[joints])
 
     def _solve_legs(self, f, deltas, positions, world, local) -> None:
         """Both legs by one batched two-bone IK: hips from their parents, knees by the swivel,
