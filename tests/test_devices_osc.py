@@ -20,6 +20,8 @@ from pythonosc.udp_client import SimpleUDPClient  # noqa: E402
 
 from studio.runtime.devices.osc import OscDevice  # noqa: E402
 
+from polling import wait_for
+
 
 @pytest.fixture(scope="module")
 def glove_frames(data_dir):
@@ -41,15 +43,6 @@ def device():
     device.start()
     yield device
     device.stop()
-
-
-def wait_for(condition, timeout=2.0):
-    end = time.monotonic() + timeout
-    while not condition():
-        if time.monotonic() > end:
-            return False
-        time.sleep(0.002)
-    return True
 
 
 def message(address, *values, kind="d"):

@@ -17,6 +17,8 @@ from studio.runtime.hands import HandFrame, HandState
 from studio.runtime.leap import read_recording
 from studio.runtime.pipeline import InputPipeline
 
+from polling import wait_for
+
 
 @pytest.fixture(scope="module")
 def leap_dir(data_dir):
@@ -39,15 +41,6 @@ class FakeClock:
 
     def __call__(self):
         return self.now
-
-
-def wait_for(condition, timeout=2.0):
-    end = time.monotonic() + timeout
-    while not condition():
-        if time.monotonic() > end:
-            return False
-        time.sleep(0.002)
-    return True
 
 
 def same_frames(a, b):

@@ -18,6 +18,8 @@ from websockets.exceptions import ConnectionClosed  # noqa: E402
 
 from studio.runtime.devices.ultraleap import UltraleapDevice  # noqa: E402
 
+from polling import wait_for
+
 GREETING = json.dumps({"serviceVersion": "5.17.1", "version": 6})
 
 
@@ -75,15 +77,6 @@ class LeapServer:
     def kill(self):
         self._loop.call_soon_threadsafe(self._stop.set)
         self._thread.join(2)
-
-
-def wait_for(condition, timeout=2.0):
-    end = time.monotonic() + timeout
-    while not condition():
-        if time.monotonic() > end:
-            return False
-        time.sleep(0.005)
-    return True
 
 
 @pytest.fixture

@@ -15,7 +15,7 @@ from studio.project import commands
 
 from .component_preview import (
     KEY_POSE_COLOR, ComponentPreview, ComponentTable, FigureRow,
-    component_titles,
+    component_titles, link_selection,
 )
 from .context import ProjectContext
 
@@ -135,9 +135,8 @@ class ActionModelTab(QWidget):
         self.key_poses = FigureRow()
         self.table = ComponentTable()
         self.table.assignment_chosen.connect(self._on_assignment)
-        self.table.itemSelectionChanged.connect(self._on_row_selected)
         self.preview = ComponentPreview(average_color=KEY_POSE_COLOR, symbol="φ")
-        self.preview.selected_changed.connect(self._on_component_selected)
+        link_selection(self.table, self.preview)
         self.timeline = TimelineStrip()
         self.timeline.line.sigDragged.connect(self._on_no_return_dragged)
         self.timeline.line.sigPositionChangeFinished.connect(self._on_no_return_released)
@@ -255,14 +254,6 @@ class ActionModelTab(QWidget):
         value = round(float(self.timeline.line.value()), 3)
         if old is not None and value != old:
             self._push(commands.set_no_return(self.context.project, self.model_name, value, old=old))
-
-    def _on_row_selected(self) -> None:
-        if self.table.currentRow() >= 0:
-            self.preview.select(self.table.currentRow())
-
-    def _on_component_selected(self, j: int) -> None:
-        with QSignalBlocker(self.table):
-            self.table.selectRow(j)
 
 
 class ActionModelsTab(QWidget):

@@ -327,3 +327,17 @@ class ComponentTable(QTableWidget):
             self.combos.append(combo)
         self.resizeColumnsToContents()
         self.selectRow(min(max(selected, 0), model.pca.k - 1))
+
+
+def link_selection(table: ComponentTable, preview: ComponentPreview) -> None:
+    """Selecting a component in the table selects it in the preview, and the other way round."""
+    def to_preview() -> None:
+        if table.currentRow() >= 0:
+            preview.select(table.currentRow())
+
+    def to_table(j: int) -> None:
+        with QSignalBlocker(table):
+            table.selectRow(j)
+
+    table.itemSelectionChanged.connect(to_preview)
+    preview.selected_changed.connect(to_table)

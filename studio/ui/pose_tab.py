@@ -12,7 +12,7 @@ from PySide6.QtWidgets import (
 from studio.model.assignment import POSE_DOFS
 from studio.project import commands
 
-from .component_preview import ComponentPreview, ComponentTable, component_titles
+from .component_preview import ComponentPreview, ComponentTable, component_titles, link_selection
 from .context import ProjectContext
 
 BAR = (110, 150, 220)
@@ -57,9 +57,9 @@ class PoseModelTab(QWidget):
 
         self.table = ComponentTable()
         self.table.assignment_chosen.connect(self._on_assignment)
-        self.table.itemSelectionChanged.connect(self._on_row_selected)
         self.preview = ComponentPreview()
-        self.preview.selected_changed.connect(self._on_component_selected)
+        link_selection(self.table, self.preview)
+        self.preview.selected_changed.connect(self._show_scree)
 
         left = QVBoxLayout()
         left.addWidget(QLabel("Example poses (add them in the motion panel)"))
@@ -160,11 +160,3 @@ class PoseModelTab(QWidget):
     def _on_assignment(self, component: int, dof: str | None) -> None:
         self._push(commands.assignment_command(self.context.project, None, component, dof))
 
-    def _on_row_selected(self) -> None:
-        if self.table.currentRow() >= 0:
-            self.preview.select(self.table.currentRow())
-
-    def _on_component_selected(self, j: int) -> None:
-        with QSignalBlocker(self.table):
-            self.table.selectRow(j)
-        self._show_scree()
