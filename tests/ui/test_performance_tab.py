@@ -197,3 +197,36 @@ def test_space_executes_a_walk_that_moves_the_character_and_reset_brings_it_back
     qtbot.mouseClick(tab.takes.reset, Qt.MouseButton.LeftButton)
     out = run(1)
     assert np.allclose(out.position, 0.0) and out.yaw == 0.0
+
+
+def test_a_real_websocket_stream_drives_the_tab_and_it_survives_the_server_going_away(tab, qtbot, data_dir):
+    pytest.importorskip("websockets")
+    from leap_server import LeapServer
+
+    document = json.loads((data_dir / HANDS / "three-claps.json").read_text())
+    messages = [json.dumps(frame) for frame in document["frames"]]
+    server = LeapServer(messages, interval=0.009)  # the recording's ~110 Hz
+    first = tab.figure.positions.copy()
+    tab.devices.select("Ultraleap (WebSocket)", f"ws://127.0.0.1:{server.port}/v6.json")
+    assert tab.devices.start()
+    selected = []
+    for _ in range(60):  # about 3 s of the 3.7 s stream
+        qtbot.wait(50)
+        selected.append(tab.session.output.selected)
+    assert tab.session.hand_frames > 200
+    assert np.linalg.norm(tab.figure.positions - first, axis=-1).max() > 0.02  # the character moved
+    assert len(set(selected)) >= 2  # the left hand's x/y moved the selection between models
+    assert tab.devices.status.text.startswith("connected")
+
+    port = server.port
+    server.kill()
+    qtbot.waitUntil(lambda: tab.devices.status.text.startswith("disconnected"), timeout=3000)
+    held = tab.figure.positions.copy()
+    qtbot.wait(200)
+    np.testing.assert_allclose(tab.figure.positions, held)  # the pose holds, no exception
+    frames = tab.session.hand_frames
+
+    again = LeapServer(messages[:100], interval=0.009, port=port)
+    qtbot.waitUntil(lambda: tab.session.hand_frames > frames + 50, timeout=8000)  # it reconnected by itself
+    assert tab.devices.status.text.startswith("connected")
+    again.kill()
