@@ -1,0 +1,50 @@
+"""A take exported by studio opens in Blender with the motion studio shows (runs where Debian's
+`blender` is installed; ARCHITECTURE.md § Testing: import in file-space axes, patch its 'rU' open)."""
+import json
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+from studio.motion import bvh
+from studio.runtime.controls import Controls
+from studio.runtime.performer import perform_controls
+
+SCRIPT = r'''
+import builtins, json, sys
+import bpy
+import io_anim_bvh.import_bvh as importer
+_open = builtins.open
+importer.open = lambda file, mode="r", *a, **k: _open(file, mode.replace("U", ""), *a, **k)
+path, out, frames = sys.argv[sys.argv.index("--") + 1:]
+bpy.ops.import_anim.bvh(filepath=path, axis_forward="Y", axis_up="Z", global_scale=1,
+                        rotate_mode="QUATERNION", update_scene_fps=False, update_scene_duration=True)
+rig, scene = bpy.context.selected_objects[0], bpy.context.scene
+result = {}
+for f in json.loads(frames):
+    scene.frame_set(scene.frame_start + f)
+    result[f] = {b.name: list(rig.matrix_world @ b.head) for b in rig.pose.bones}
+json.dump(result, open(out, "w"))
+'''
+
+
+@pytest.mark.skipif(shutil.which("blender") is None, reason="Debian's blender is not installed")
+def test_blender_opens_an_exported_take_with_the_same_joint_positions(small_built, tmp_path):
+    k = small_built.pose.k
+    steps = [(1 / 30, Controls(np.sin(np.arange(k) + i / 10), np.zeros(3), t=0.0, s=np.array([0.5, 0.0])))
+             for i in range(60)]
+    take = perform_controls(small_built.controller(), steps)
+    path = tmp_path / "take.bvh"
+    bvh.save(take.to_motion(small_built.character), path)
+    (tmp_path / "read.py").write_text(SCRIPT)
+    frames = [0, 30, 59]
+    subprocess.run(["blender", "-b", "--factory-startup", "--python-exit-code", "1", "--python",
+                    str(tmp_path / "read.py"), "--", str(path), str(tmp_path / "out.json"), json.dumps(frames)],
+                   check=True, capture_output=True, timeout=120)
+    seen = json.loads((tmp_path / "out.json").read_text())
+    ours = bvh.load(path)
+    positions = ours.global_positions()
+    for f in frames:
+        blender = np.array([seen[str(f)][name] for name in ours.skeleton.names])
+        assert np.abs(blender - positions[f]).max() < 1e-3  # file units (cm): 0.01 mm
