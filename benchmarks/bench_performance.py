@@ -66,6 +66,44 @@ def _stages(events: list) -> np.ndarray:
     return 1000 * np.array(rows)
 
 
+def _bare_viewer_fps(app, width: int, height: int, seconds: float, positions: np.ndarray, parents) -> float:
+    """The peer: a bare pyqtgraph GLViewWidget of the same size drawing one stick figure from
+    precomputed poses on the same 60 Hz timer, nothing else (the least any live viewer does)."""
+    import pyqtgraph.opengl as gl
+    from PySide6.QtCore import QTimer
+
+    from studio.ui.viewport import to_gl
+
+    view = gl.GLViewWidget()
+    view.resize(width, height)
+    view.addItem(gl.GLGridItem())
+    edges = np.array([(p, j) for j, p in enumerate(parents) if p >= 0])
+    bones = gl.GLLinePlotItem(mode="lines", width=3.0)
+    joints = gl.GLScatterPlotItem(size=7.0, pxMode=True)
+    view.addItem(bones)
+    view.addItem(joints)
+    swaps: list[float] = []
+    view.frameSwapped.connect(lambda: swaps.append(time.monotonic()))
+    frame = [0]
+
+    def tick():
+        points = to_gl(positions[frame[0] % len(positions)])
+        frame[0] += 1
+        bones.setData(pos=points[edges].reshape(-1, 3))
+        joints.setData(pos=points)
+
+    timer = QTimer(interval=16)
+    timer.timeout.connect(tick)
+    view.show()
+    timer.start()
+    QTimer.singleShot(round(seconds * 1000), app.quit)
+    app.exec()
+    timer.stop()
+    view.close()
+    intervals = np.diff(swaps[len(swaps) // 10:])
+    return float(1.0 / np.median(intervals))
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--project", type=Path)
@@ -77,6 +115,7 @@ def main() -> int:
 
     from PySide6.QtCore import QTimer
 
+    from studio.motion import bvh
     from studio.runtime.devices.replay import ReplayDevice
     from studio.runtime.session import FrameMeter
     from studio.ui.app import application
@@ -144,6 +183,12 @@ def main() -> int:
         print(f"limited by: the work of a frame, tick-to-swap {pipeline:.1f} ms of each {frame:.1f} ms, most of it "
               f"{largest} ({medians.max():.1f} ms)")
     print("latency = the wait for the next tick (0 to one frame) + tick-to-swap")
+    first = context.project.motions[0]  # the peer draws the project's first motion, frame by frame
+    poses = bvh.load(context.project.motion_path(first.id)).global_positions() * built.character.metres_per_unit
+    tab.close()
+    bare = _bare_viewer_fps(app, width, height, min(args.seconds, 5.0), poses, built.character.skeleton.parents)
+    print(f"peer: a bare pyqtgraph GLViewWidget ({args.size}, one figure, same 60 Hz timer) p50 {bare:6.1f} fps; "
+          f"studio's tab reaches {summary['fps_p50'] / bare:.2f}x of it")
     failed = False
     for key, target in TARGETS.items():
         value = summary[key]
