@@ -2,6 +2,7 @@
 being looked at and the playhead."""
 from __future__ import annotations
 
+from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -11,7 +12,7 @@ from studio.model.character import Character
 from studio.model.pca import ModelError
 from studio.motion import bvh
 from studio.motion.motion import Motion
-from studio.project import Project, ProjectError, load_project, save_project
+from studio.project import Project, ProjectError, load_project, project_from_dict, project_to_dict, save_project
 from studio.project.autosave import discard_autosave
 from studio.project.build import BuiltProject
 from studio.project.commands import Command
@@ -41,6 +42,7 @@ class ProjectContext(QObject):
     motion_selected = Signal(object)
     frame_changed = Signal(int)
     message = Signal(str)
+    _build_done = Signal(object, int)  # (future, generation), from the worker thread
 
     REBUILD_DELAY_MS = 300
 
@@ -55,8 +57,12 @@ class ProjectContext(QObject):
         self._motions: dict[Path, tuple[float, Motion]] = {}
         self._positions: tuple = (None, None, None)
         self._rebuild_timer = QTimer(self, singleShot=True, interval=self.REBUILD_DELAY_MS)
-        self._rebuild_timer.timeout.connect(self.rebuild)
+        self._rebuild_timer.timeout.connect(self._rebuild_in_background)
         self._built_inputs: dict | None = None
+        self._builder = ThreadPoolExecutor(max_workers=1, thread_name_prefix="studio-build")
+        self._building = self._again = False
+        self._generation = 0  # of the latest build started; older results are dropped
+        self._build_done.connect(self._on_build_done)
 
     # --- the document ---------------------------------------------------------------------------
 
@@ -180,13 +186,53 @@ class ProjectContext(QObject):
         self._rebuild_timer.start()
 
     def rebuild(self) -> None:
+        """Build the models now, on this thread (opening a project; tests)."""
+        self._built_inputs = _model_inputs(self.project)
+        self._generation += 1
+        future: Future = Future()
+        try:
+            future.set_result(self.project.build())
+        except (ValueError, OSError) as error:
+            future.set_exception(error)
+        self._deliver(future, self._generation)
+
+    def _rebuild_in_background(self) -> None:
+        """Build a snapshot of the document on the worker thread, so the window stays live while
+        the models are rebuilt after an edit; edits made meanwhile start one more build after it."""
+        if self._building:
+            self._again = True
+            return
         self._built_inputs = _model_inputs(self.project)
         try:
-            self.built = self.project.build()
-        except (ValueError, OSError) as error:
+            snapshot = project_from_dict(project_to_dict(self.project))
+        except ValueError as error:
             self.build_failed.emit(str(error))
             return
-        self.built_changed.emit()
+        snapshot.folder = self.project.folder
+        self._building = True
+        self._generation += 1
+        generation = self._generation
+        self._builder.submit(snapshot.build).add_done_callback(lambda f: self._build_done.emit(f, generation))
+
+    def _on_build_done(self, future: Future, generation: int) -> None:
+        """A background build finished (on this thread, through the queued signal)."""
+        self._building = False
+        self._deliver(future, generation)
+        if self._again:
+            self._again = False
+            self._rebuild_in_background()
+
+    def _deliver(self, future: Future, generation: int) -> None:
+        if generation != self._generation:  # overtaken by a later build, or another project
+            return
+        error = future.exception()
+        if isinstance(error, (ValueError, OSError)):
+            self.build_failed.emit(str(error))
+        elif error is not None:
+            raise error
+        else:
+            self.built = future.result()
+            self.built_changed.emit()
 
     def _on_changed(self) -> None:
         self._character = None
