@@ -161,7 +161,6 @@ def test_paths_resolve_against_the_folder(project, data_dir):
     assert project.folder == V1.absolute()
     assert project.name == "project_v1"
     assert project.motion_path("walk_normal") == data_dir / "bandai" / "walk" / "dataset-1_walk_normal_001.bvh"
-    assert project.cache_dir == V1.absolute() / "cache"
     assert project.uses_of("kick_1") == ["action_models[1].examples[0]"]
     new = Project()
     new.add_motion(MotionClip("x", "x.bvh", (0, 10)))

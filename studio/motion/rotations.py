@@ -11,8 +11,6 @@ from collections.abc import Sequence
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-EULER_ORDERS = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")
-
 
 def _by_order(orders: Sequence[str]) -> dict[str, np.ndarray]:
     groups: dict[str, list[int]] = {}

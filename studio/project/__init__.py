@@ -1,4 +1,4 @@
-"""The project document (Qt-free): parts, schema and migrations, atomic save/load, undoable edits, cache.
+"""The project document (Qt-free): parts, schema and migrations, atomic save/load, undoable edits, the model build.
 
     project = load_project("projects/demo")        # folder or its project.json
     project.key_frame_changed.connect(view.on_key_frame_changed)

@@ -86,11 +86,6 @@ class Project:
     def name(self) -> str:
         return self._folder().name
 
-    @property
-    def cache_dir(self) -> Path:
-        """``<project>/cache``, where derived arrays are kept (cache.py)."""
-        return self._folder() / "cache"
-
     def path(self, relative: str) -> Path:
         """A path stored in the project, resolved against the project folder."""
         return resolve(self._folder(), relative)
