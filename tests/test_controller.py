@@ -66,10 +66,12 @@ def test_past_no_return_the_action_completes_when_pulled_back(controller, small_
     assert max(o.t for o in outputs + back) == 1.0
 
 
-def _expected_move(model, times):
+def _expected_move(model, pose_model, times):
+    """Each completion puts the pose-control pelvis P on the action's end pelvis E, turned by the
+    action's turn; the action is played shifted so that its start pelvis S stands on P."""
     start, end, turn = model.displacement(np.zeros(3))
-    origin = end - yaw_matrix(turn) @ start
-    origin[1] = 0
+    pelvis = pose_model.feature(np.zeros(pose_model.k))[0:3] * [1, 0, 1]
+    origin = (pelvis - start) + end - yaw_matrix(turn) @ pelvis
     position, yaw = np.zeros(3), 0.0
     for _ in range(times):
         position = position + yaw_matrix(yaw) @ origin
@@ -89,19 +91,20 @@ def _perform(controller, k, s, times):
 def test_walking_three_times_moves_three_example_displacements_forward(controller, small_built):
     k = small_built.pose.k
     last = _perform(controller, k, WALK, 3)
-    position, yaw = _expected_move(small_built.action("walk"), 3)
+    position, yaw = _expected_move(small_built.action("walk"), small_built.pose, 3)
     np.testing.assert_allclose(last.position, position, atol=1e-9)
     assert 3.5 < last.position[2] < 4.8  # three strides of ~1.2-1.5 m toward +Z
     assert abs(last.position[0]) < 0.3
-    # the pose stands where the walk ended: the pelvis is near the character's position
+    # the pose stands where the walk ended: the pose-control pelvis right above the last one
     pelvis = last.global_positions[small_built.features.pelvis]
-    assert np.linalg.norm((pelvis - last.position)[[0, 2]]) < 0.4
+    average = small_built.pose.synthesize(np.zeros(k), last.position, last.yaw).global_positions
+    assert np.linalg.norm((pelvis - average[small_built.features.pelvis])[[0, 2]]) < 1e-9
 
 
 def test_turning_changes_the_heading_by_the_examples_turn(controller, small_built):
     k = small_built.pose.k
     last = _perform(controller, k, TURN, 1)
-    _, yaw = _expected_move(small_built.action("turn"), 1)
+    _, yaw = _expected_move(small_built.action("turn"), small_built.pose, 1)
     assert last.yaw == pytest.approx(yaw, abs=1e-12)
     assert -110 < np.degrees(last.yaw) < -80  # the walk-turn-right takes turn by about 95 degrees
 
@@ -131,3 +134,29 @@ def test_same_inputs_give_the_same_poses(small_built):
     a, b = small_built.controller(), small_built.controller()
     for c in script:
         assert np.array_equal(a.step(c, DT).global_positions, b.step(c, DT).global_positions)
+
+
+def _fastest_step(examples, features, body, dt):
+    """The largest distance a joint of the examples moves in dt at their recorded speed."""
+    speeds = [np.linalg.norm(np.diff(features.decode(e.features).global_positions[:, body], axis=0), axis=-1).max()
+              / e.frame_time for e in examples]
+    return max(speeds) * dt
+
+
+def test_no_joint_jumps_through_start_play_out_chaining_and_blend_out(small_built):
+    """Continuity: through every transition no joint moves faster than 1.5x the fastest joint of
+    the examples involved (a 2-pi Euler wrap, or a model's frame offset, would jump)."""
+    k, features = small_built.pose.k, small_built.features
+    body = [j for j in range(small_built.character.skeleton.num_joints) if j not in features.ancestors]
+    controller = small_built.controller()
+    outputs = run(controller, k, 10, s=WALK)
+    while outputs[-1].state is not ActionState.TRANSITION:  # walk to its end
+        outputs += run(controller, k, 1, t=1.0, s=WALK)
+    outputs += run(controller, k, 1, t=0.0, s=JAB)  # pull back: the selection moves on to the jab
+    outputs += run(controller, k, 120, t=1.0, s=JAB)  # and push: the jab starts from the walk's blend-out
+    outputs += run(controller, k, 120, t=0.0, s=JAB)
+    assert {"walk", "jab"} <= {o.action for o in outputs} and outputs[-1].state is ActionState.IDLE
+    positions = np.stack([o.global_positions[body] for o in outputs])
+    step = np.linalg.norm(np.diff(positions, axis=0), axis=-1).max()
+    examples = small_built.action("walk").examples + small_built.action("jab").examples
+    assert step < 1.5 * _fastest_step(examples, features, body, DT)

@@ -230,6 +230,23 @@ class FeatureSpace:
         return m @ world, positions @ m.T + np.asarray(position, dtype=float)
 
     # ------------------------------------------------------------------ reframe
+    def unwrap(self, f: np.ndarray) -> np.ndarray:
+        """A sequence of feature vectors (T, D) with every angle unwrapped along time, so a
+        spinning body's yaw runs on past ±π instead of jumping by 2π (blends stay continuous)."""
+        f = np.array(f, dtype=float)
+        angles = np.ones(self.size, dtype=bool)
+        for name in ("pelvis", "foot_l", "foot_r"):
+            angles[self.layout[f"{name}_position"]] = False
+        f[:, angles] = np.unwrap(f[:, angles], axis=0)
+        return f
+
+    def shift(self, f: np.ndarray, offset: np.ndarray) -> np.ndarray:
+        """The same poses (..., D) moved by `offset` (3,) metres: pelvis and feet positions."""
+        f = np.array(f, dtype=float)
+        for name in ("pelvis", "foot_l", "foot_r"):
+            f[..., self.layout[f"{name}_position"]] += offset
+        return f
+
     def reframe(self, f: np.ndarray, origin: np.ndarray, turn: float) -> np.ndarray:
         """The same poses (..., D) expressed in a frame whose origin is `origin` (3,) and whose
         heading is turned by `turn` radians, both given in the current frame."""

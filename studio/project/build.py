@@ -177,7 +177,7 @@ def build_project(project, progress: Callable[[float, str], None] | None = None)
         for clip, (p, w, lrot) in action_samples[spec.name]:
             if clip.key_frame is None:
                 raise ModelError(f"action model {spec.name!r}: motion {clip.id!r} has no key-pose frame")
-            f = features.encode(p, w, lrot)
+            f = features.unwrap(features.encode(p, w, lrot))
             errors.append(_round_trip_mm(features, f, p))
             examples.append(ActionExample(
                 f, clip.key_frame - clip.trim[0], motions(clip.id).frame_time,

@@ -6,9 +6,12 @@ t at a bounded rate, forward or back, and going back to 0 before the time of no 
 Past the time of no return it plays to its end by itself. At its start the pose-control pose
 blends into the action over `transition_in` seconds, and at its end the action's last pose
 blends back out over `transition_out`; an action started during that blend-out blends in from
-it. When an action that moves the body ends, the character's coordinates advance by the example
-blend's displacement and turn, so the next pose starts where the last one ended. Selection is
-held while an action executes, so a model change waits for its end.
+it. Each model's poses are in their own examples' frames (a jab's origin is its right foot, a
+walk's its left), so an action is played shifted on the ground to start where the body stands:
+its blended start pelvis onto the pose-control pelvis. When an action that moves the body ends, the
+character's coordinates advance so that the pose-control pelvis lands on the action's end pelvis,
+turned by the blend's turn, and the next pose starts where the last one ended. Selection is held
+while an action executes, so a model change waits for its end.
 """
 from __future__ import annotations
 
@@ -62,6 +65,10 @@ class CharacterPose:
         return self.pose.global_positions
 
 
+def _ground(p: np.ndarray) -> np.ndarray:
+    return np.array([p[0], 0.0, p[2]])
+
+
 def _fit(values: np.ndarray, n: int) -> np.ndarray:
     out = np.zeros(n)
     out[: min(n, len(values))] = values[:n]
@@ -85,6 +92,7 @@ class Controller:
         self.state, self.action, self.tau, self.autoplay = ActionState.IDLE, None, 0.0, False
         self.blend, self.blend_at_end, self.elapsed = 0.0, 0.0, 0.0
         self.source: np.ndarray | None = None
+        self.offset = np.zeros(3)  # where the current action is played, on the ground
         self.snapshot: np.ndarray | None = None
         self.armed = True
         self.output: np.ndarray | None = None
@@ -100,7 +108,7 @@ class Controller:
         trigger = (controls.t > 0 and self.armed) or controls.execute
         self.armed = controls.t <= 0
         if trigger and self.state in (ActionState.IDLE, ActionState.TRANSITION):
-            self._begin(self.actions[selected], controls.execute)
+            self._begin(self.actions[selected], controls, base)
         if self.executing:
             f = self._advance(controls, dt, base)
         elif self.state is ActionState.TRANSITION:
@@ -116,10 +124,12 @@ class Controller:
         return CharacterPose(pose, f, self.state, self.action.name if self.action else None,
                              self.actions[selected].name, self.tau, self.blend, self.position.copy(), self.yaw)
 
-    def _begin(self, model: ActionModel, autoplay: bool) -> None:
+    def _begin(self, model: ActionModel, controls: Controls, base: np.ndarray) -> None:
         self.source = None if self.state is ActionState.IDLE else self.output
-        self.state, self.action, self.tau, self.autoplay = ActionState.EXECUTING, model, 0.0, autoplay
+        self.state, self.action, self.tau, self.autoplay = ActionState.EXECUTING, model, 0.0, controls.execute
         self.elapsed, self.blend = 0.0, 0.0
+        start = model.displacement(_fit(controls.phi, model.n_phi))[0]
+        self.offset = _ground(self._pelvis(self.output if self.source is not None else base)) - start
 
     def _advance(self, controls: Controls, dt: float, base: np.ndarray) -> np.ndarray:
         model = self.action
@@ -132,12 +142,12 @@ class Controller:
             self.state = ActionState.PAST_NO_RETURN
         self.elapsed += dt
         self.blend = min(1.0, self.elapsed / max(self.settings.transition_in, 1e-9))
-        action = model.feature_at(phi, self.tau)
+        action = model.features.shift(model.feature_at(phi, self.tau), self.offset)
         source = base if self.source is None else self.source
         f = (1 - self.blend) * source + self.blend * action
         if self.tau >= 1.0:
             if model.moves_body:
-                action = self._advance_coordinates(model, phi, action)
+                action = self._advance_coordinates(model, phi, action, base)
                 f = (1 - self.blend) * base + self.blend * action
             self._end(action)
         elif self.tau <= 0.0 and target <= 0.0:
@@ -148,11 +158,14 @@ class Controller:
         self.state, self.snapshot, self.elapsed = ActionState.TRANSITION, last, 0.0
         self.blend_at_end = self.blend
 
-    def _advance_coordinates(self, model: ActionModel, phi: np.ndarray, last: np.ndarray) -> np.ndarray:
-        """Move the character by the action's displacement and turn; return `last` re-expressed."""
-        start, end, turn = model.displacement(phi)
-        origin = end - yaw_matrix(turn) @ start
-        origin[1] = 0.0
+    def _pelvis(self, f: np.ndarray) -> np.ndarray:
+        return f[self.pose_model.features.layout["pelvis_position"]]
+
+    def _advance_coordinates(self, model: ActionModel, phi: np.ndarray, last: np.ndarray, base: np.ndarray) -> np.ndarray:
+        """Move the character so that the pose-control pelvis (of `base`) stands on the action's
+        end pelvis, turned by its turn; return `last` (the action's last pose) re-expressed there."""
+        _, end, turn = model.displacement(phi)
+        origin = self.offset + end - yaw_matrix(turn) @ _ground(self._pelvis(base))
         self.position = self.position + yaw_matrix(self.yaw) @ origin
         self.yaw += turn
         return model.features.reframe(last, origin, turn)
