@@ -160,3 +160,16 @@ def test_no_joint_jumps_through_start_play_out_chaining_and_blend_out(small_buil
     step = np.linalg.norm(np.diff(positions, axis=0), axis=-1).max()
     examples = small_built.action("walk").examples + small_built.action("jab").examples
     assert step < 1.5 * _fastest_step(examples, features, body, DT)
+
+
+def test_the_key_pose_preview_is_where_the_action_reaches_its_key_pose(small_built):
+    k = small_built.pose.k
+    controller = small_built.controller()
+    run(controller, k, 5, s=JAB)
+    jab = small_built.action("jab")
+    preview = controller.key_pose(jab, np.zeros(3)).global_positions
+    controller.step(controls(k, s=JAB, execute=True), DT)
+    outputs = run(controller, k, 200, s=JAB)
+    at_key = min(outputs, key=lambda o: abs(o.t - jab.t_key))
+    assert abs(at_key.t - jab.t_key) < 0.02 and at_key.blend == 1.0
+    assert np.linalg.norm(at_key.global_positions - preview, axis=-1).max() < 0.05  # within a step of it

@@ -107,7 +107,7 @@ def test_key_pose_is_the_selected_models_shaped_key_pose_while_idle(session, sma
     session.step(0.0)
     key = session.key_pose()
     walk = small_built.action("walk")
-    expected = walk.key_pose(np.array([0.8, 0.0][: walk.n_phi]), session.output.position, session.output.yaw)
+    expected = session.controller.key_pose(walk, np.array([0.8, 0.0][: walk.n_phi]))  # where the walk would start
     np.testing.assert_allclose(key, expected.global_positions)
     assert session.key_pose() is key  # nothing changed: not recomputed
     session.manual.execute()

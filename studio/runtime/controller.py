@@ -128,8 +128,7 @@ class Controller:
         self.source = None if self.state is ActionState.IDLE else self.output
         self.state, self.action, self.tau, self.autoplay = ActionState.EXECUTING, model, 0.0, controls.execute
         self.elapsed, self.blend = 0.0, 0.0
-        start = model.displacement(_fit(controls.phi, model.n_phi))[0]
-        self.offset = _ground(self._pelvis(self.output if self.source is not None else base)) - start
+        self.offset = self._offset(model, _fit(controls.phi, model.n_phi), base if self.source is None else self.output)
 
     def _advance(self, controls: Controls, dt: float, base: np.ndarray) -> np.ndarray:
         model = self.action
@@ -157,6 +156,18 @@ class Controller:
     def _end(self, last: np.ndarray) -> None:
         self.state, self.snapshot, self.elapsed = ActionState.TRANSITION, last, 0.0
         self.blend_at_end = self.blend
+
+    def key_pose(self, model: ActionModel, phi: np.ndarray) -> Pose:
+        """`model`'s key pose shaped by φ, where the action would play if it started now (the
+        red figure of the performance)."""
+        phi = _fit(phi, model.n_phi)
+        current = self.output if self.output is not None else self.pose_model.feature(np.zeros(self.pose_model.k))
+        shifted = model.features.shift(model.feature_at(phi, model.t_key), self._offset(model, phi, current))
+        return model.features.decode(shifted, self.position, self.yaw)
+
+    def _offset(self, model: ActionModel, phi: np.ndarray, current: np.ndarray) -> np.ndarray:
+        """Where on the ground to play `model` so that its start pelvis stands on `current`'s."""
+        return _ground(self._pelvis(current)) - model.displacement(phi)[0]
 
     def _pelvis(self, f: np.ndarray) -> np.ndarray:
         return f[self.pose_model.features.layout["pelvis_position"]]

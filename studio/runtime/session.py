@@ -273,8 +273,8 @@ class PerformanceSession:
         return arrivals
 
     def key_pose(self) -> np.ndarray | None:
-        """(J, 3) the shaped key pose of the selected model at the character's place while idle,
-        else None; recomputed only when the model, φ or the place changed."""
+        """(J, 3) the shaped key pose of the selected model where it would play from now, while
+        idle, else None; recomputed only when the model, φ, the pelvis or the place changed."""
         out = self.output
         if out is None or out.state is not ActionState.IDLE:
             return None
@@ -283,9 +283,9 @@ class PerformanceSession:
         if self.controls is not None:
             given = self.controls.phi[: model.n_phi]
             phi[: len(given)] = given
-        key = (model.name, phi.tobytes(), out.position.tobytes(), out.yaw)
+        key = (model.name, phi.tobytes(), out.feature[:3].tobytes(), out.position.tobytes(), out.yaw)
         if self._key_cache is None or self._key_cache[0] != key:
-            pose = model.key_pose(phi, out.position, out.yaw)
+            pose = self.controller.key_pose(model, phi)  # where the action would play from now
             self._key_cache = (key, pose.global_positions)
         return self._key_cache[1]
 
