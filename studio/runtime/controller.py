@@ -29,6 +29,15 @@ from studio.model.selection import Selector, SelectionSpace
 from .controls import Controls
 
 
+MAX_STEP = 3600.0  # seconds: longer than any action or blend, so a longer dt plays the same
+
+
+def _seconds(dt) -> float:
+    """dt as a step length in [0, MAX_STEP]; NaN, negative or -inf is no time, +inf is MAX_STEP."""
+    dt = float(dt)
+    return min(dt, MAX_STEP) if dt > 0 else 0.0
+
+
 class ActionState(str, Enum):
     IDLE = "idle"
     EXECUTING = "executing"
@@ -102,7 +111,7 @@ class Controller:
         return self.state in (ActionState.EXECUTING, ActionState.PAST_NO_RETURN)
 
     def step(self, controls: Controls, dt: float) -> CharacterPose:
-        dt = max(float(dt), 0.0)
+        controls, dt = Controls.coerce(controls), _seconds(dt)
         selected = self.selector.update(controls.s, self.executing)
         base = self.pose_model.feature(_fit(controls.theta, self.pose_model.k))
         trigger = (controls.t > 0 and self.armed) or controls.execute

@@ -21,6 +21,11 @@ def _vector(values, size: int | None = None) -> np.ndarray:
     return array
 
 
+def _valid(values) -> bool:
+    array = np.asarray(values, dtype=float)
+    return bool(np.isfinite(array).all() and (np.abs(array) <= 1.0).all())
+
+
 @dataclass(frozen=True, eq=False)
 class Controls:
     """One frame of control parameters, all in [-1, 1] (METHOD.md Table 2).
@@ -47,6 +52,17 @@ class Controls:
         object.__setattr__(self, "execute", bool(self.execute))
         for array in (self.theta, self.phi, self.s):
             array.flags.writeable = False
+
+    @classmethod
+    def coerce(cls, controls) -> Controls:
+        """`controls` (a Controls, or anything with its fields) as valid Controls: returned as it is
+        when it already is, else rebuilt with every non-finite value zeroed and the rest clipped to
+        [-1, 1], so a NaN that got past the constructor cannot enter the controller's state."""
+        values = [controls.theta, controls.phi, controls.t, controls.s]
+        if isinstance(controls, Controls) and all(_valid(v) for v in values):
+            return controls
+        theta, phi, t, s = (np.clip(np.nan_to_num(np.asarray(v, dtype=float), nan=0.0), -1.0, 1.0) for v in values)
+        return cls(theta.ravel(), phi.ravel(), float(np.ravel(t)[0]), s.ravel(), bool(controls.execute))
 
     @classmethod
     def neutral(cls, k: int, n_phi: int) -> Controls:
