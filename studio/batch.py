@@ -60,8 +60,7 @@ def perform(project: Path, stream: Path, output: Path | None, report: bool) -> i
         built = _load_built(project)
         controller = built.controller()
         if _is_controls_file(stream):
-            take = perform_controls(controller, read_controls_jsonl(stream, built.pose.k,
-                                                                    max(a.n_phi for a in built.actions)))
+            take = perform_controls(controller, read_controls_jsonl(stream, built.pose.k, controller.max_phi))
             stats = None
         else:
             frames, stats = load_stream(stream)

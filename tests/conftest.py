@@ -40,3 +40,19 @@ def small_built(small_project):
     from studio.project import load_project
 
     return load_project(small_project).build()
+
+
+@pytest.fixture(scope="session")
+def pose_only_project(small_project, tmp_path_factory) -> Path:
+    """The small project without its action models: a pose model alone, in a folder of the same depth."""
+    import shutil
+
+    from studio.project import load_project, save_project
+
+    folder = tmp_path_factory.mktemp("pose_only")
+    shutil.copytree(small_project, folder, dirs_exist_ok=True)
+    project = load_project(folder)
+    for spec in list(project.action_models):
+        project.remove_action_model(spec.name)
+    save_project(project)
+    return folder

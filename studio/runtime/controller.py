@@ -11,7 +11,8 @@ walk's its left), so an action is played shifted on the ground to start where th
 its blended start pelvis onto the pose-control pelvis. When an action that moves the body ends, the
 character's coordinates advance so that the pose-control pelvis lands on the action's end pelvis,
 turned by the blend's turn, and the next pose starts where the last one ended. Selection is held
-while an action executes, so a model change waits for its end.
+while an action executes, so a model change waits for its end. A project without action models
+performs its pose model alone.
 """
 from __future__ import annotations
 
@@ -63,7 +64,7 @@ class CharacterPose:
     feature: np.ndarray
     state: ActionState
     action: str | None
-    selected: str
+    selected: str | None  # None in a project without action models
     t: float
     blend: float
     position: np.ndarray
@@ -107,14 +108,19 @@ class Controller:
         self.output: np.ndarray | None = None
 
     @property
+    def max_phi(self) -> int:
+        """The most φ any action model takes (0 without action models)."""
+        return max((a.n_phi for a in self.actions), default=0)
+
+    @property
     def executing(self) -> bool:
         return self.state in (ActionState.EXECUTING, ActionState.PAST_NO_RETURN)
 
     def step(self, controls: Controls, dt: float) -> CharacterPose:
         controls, dt = Controls.coerce(controls), _seconds(dt)
-        selected = self.selector.update(controls.s, self.executing)
+        selected = self.selector.update(controls.s, self.executing) if self.actions else None
         base = self.pose_model.feature(_fit(controls.theta, self.pose_model.k))
-        trigger = (controls.t > 0 and self.armed) or controls.execute
+        trigger = selected is not None and ((controls.t > 0 and self.armed) or controls.execute)
         self.armed = controls.t <= 0
         if trigger and self.state in (ActionState.IDLE, ActionState.TRANSITION):
             self._begin(self.actions[selected], controls, base)
@@ -131,7 +137,8 @@ class Controller:
         self.output = f
         pose = self.pose_model.features.decode(f, self.position, self.yaw)
         return CharacterPose(pose, f, self.state, self.action.name if self.action else None,
-                             self.actions[selected].name, self.tau, self.blend, self.position.copy(), self.yaw)
+                             None if selected is None else self.actions[selected].name, self.tau, self.blend,
+                             self.position.copy(), self.yaw)
 
     def _begin(self, model: ActionModel, controls: Controls, base: np.ndarray) -> None:
         self.source = None if self.state is ActionState.IDLE else self.output

@@ -42,9 +42,10 @@ class HandDriver:
     def controls(self) -> Controls:
         """The latest controls, φ ordered for the currently selected action model."""
         raw = self.pipeline.controls(self.k, len(ACTION_DOFS))
-        model: ActionModel = self.controller.actions[self.controller.selector.current or 0]
+        actions = self.controller.actions
+        model: ActionModel | None = actions[self.controller.selector.current or 0] if actions else None
         fingers = dict(zip(ACTION_DOFS, raw.phi))
-        phi = [fingers.get(model.assignment.dof_of(j), 0.0) for j in range(model.n_phi)]
+        phi = [fingers.get(model.assignment.dof_of(j), 0.0) for j in range(model.n_phi)] if model else []
         return Controls(raw.theta * self.signs, np.array(phi), raw.t, raw.s, False)
 
 

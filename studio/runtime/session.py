@@ -219,7 +219,7 @@ class PerformanceSession:
 
     def __init__(self, controller: Controller, driver: HandDriver, clock: Clock = time.monotonic) -> None:
         self.controller, self.driver, self.clock = controller, driver, clock
-        self.manual = ManualInput(controller.pose_model.k, max(a.n_phi for a in controller.actions), clock)
+        self.manual = ManualInput(controller.pose_model.k, controller.max_phi, clock)
         self.device = None
         self.playback: ControlsPlayback | None = None
         self.recorder: TakeRecorder | None = None
@@ -232,7 +232,9 @@ class PerformanceSession:
 
     @property
     def selected_model(self):
-        return self.controller.actions[self.controller.selector.current or 0]
+        """The current action model; None in a project without any."""
+        actions = self.controller.actions
+        return actions[self.controller.selector.current or 0] if actions else None
 
     def step(self, dt: float) -> CharacterPose:
         """Drain, feed, control, step; the pose to show."""
@@ -258,7 +260,7 @@ class PerformanceSession:
             if controls is not None:
                 return controls
             self.playback = None
-        n_phi = self.selected_model.n_phi
+        n_phi = self.selected_model.n_phi if self.selected_model is not None else 0
         if self.device is None:
             return self.manual.controls(n_phi)
         controls = self.driver.controls()
@@ -279,6 +281,8 @@ class PerformanceSession:
         if out is None or out.state is not ActionState.IDLE:
             return None
         model = self.selected_model
+        if model is None:
+            return None
         phi = np.zeros(model.n_phi)
         if self.controls is not None:
             given = self.controls.phi[: model.n_phi]

@@ -136,7 +136,7 @@ class MonitorPanel(QGroupBox):
         if shown != self._shown_state:
             self._shown_state = shown
             self.state.set_text(out.state.value, STATE_COLORS[out.state])
-            self.action.set_text(f"{out.action or '—'}  (selected: {out.selected})")
+            self.action.set_text(f"{out.action or '—'}  (selected: {out.selected or 'no action model'})")
 
     def show_rate(self, fps: float, latency_p50_ms: float, latency_p95_ms: float) -> None:
         latency = "—" if math.isnan(latency_p50_ms) else f"{latency_p50_ms:.0f} / {latency_p95_ms:.0f} ms"

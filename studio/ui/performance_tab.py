@@ -24,7 +24,7 @@ from studio.runtime.session import TAKES, FrameMeter, PerformanceSession, TickCl
 from .calibration_dialog import CalibrationDialog
 from .context import ProjectContext
 from .device_panel import DevicePanel
-from .monitors import MonitorPanel
+from .monitors import MonitorPanel, TextLine
 from .selection_editor import SelectionEditor
 from .slider_panel import SliderPanel
 from .take_panel import TakePanel
@@ -60,6 +60,8 @@ class PerformanceTab(QWidget):
         self.monitors = MonitorPanel()
         self.devices = DevicePanel()
         self.takes = TakePanel()
+        self.notice = TextLine()  # why the project cannot perform (or performs its last good models)
+        self.notice.setVisible(False)
         self.calibration: CalibrationDialog | None = None
         self.ticks, self.meter = TickClock(), FrameMeter()
         self.frames = 0
@@ -89,6 +91,7 @@ class PerformanceTab(QWidget):
         self.space.activated.connect(self.execute)
         context.project_opened.connect(self._on_project_opened)
         context.built_changed.connect(self._on_built_changed)
+        context.build_failed.connect(self._on_build_failed)
         if context.project is not None:
             self._on_project_opened()
         if context.built is not None:
@@ -112,6 +115,7 @@ class PerformanceTab(QWidget):
         bottom.addWidget(self.monitors, 3)
         bottom.addWidget(self.takes, 2)
         stage = QVBoxLayout()
+        stage.addWidget(self.notice)
         stage.addWidget(self.view, 1)
         stage.addLayout(bottom)
         layout = QHBoxLayout(self)
@@ -173,12 +177,13 @@ class PerformanceTab(QWidget):
         self.selection.set_point(session.controls.s)
         out = session.output
         model = session.selected_model
+        n_phi = model.n_phi if model is not None else 0
         if out.selected != self._selected:
             self._selected = out.selected
-            names = [f"φ{j + 1} {model.assignment.dof_of(j) or '—'}" for j in range(model.n_phi)]
+            names = [f"φ{j + 1} {model.assignment.dof_of(j) or '—'}" for j in range(n_phi)]
             self.sliders.set_phi_names(names)
             self.monitors.phi.set_names(names + [f"φ{j + 1}" for j in range(len(names), len(self.sliders.phi))])
-        self.monitors.show_step(session.controls, out, model.n_phi)
+        self.monitors.show_step(session.controls, out, n_phi)
         if self.meter.paints and time.monotonic() - self.meter.paints[-1] > IDLE_S:
             self.monitors.rate.set_text("still: nothing to repaint")
         else:
@@ -239,7 +244,7 @@ class PerformanceTab(QWidget):
         built = self._built
         try:
             steps = read_controls_jsonl(self.context.project.path(record["controls"]), built.pose.k,
-                                        max(a.n_phi for a in built.actions))
+                                        self.session.controller.max_phi)
         except (ValueError, OSError) as error:
             self.takes.message.setText(str(error))
             return
@@ -273,7 +278,13 @@ class PerformanceTab(QWidget):
             self.session.stop_recording()
             self.takes.set_recording(False)
             self.takes.message.setText("The project changed: the recording was discarded.")
-        self.session = None
+        self.session = self._built = None
+        for figure in (self.figure, self.key_figure):  # the previous project's character goes
+            if figure is not None:
+                figure.set_visible(False)
+        self.sliders.set_models([], 0)
+        self.monitors.set_models([], [])
+        self._show_notice("Building the models…")
         self._project = project = self.context.project
         self.takes.set_takes(project.performance.takes)
         project.take_added.connect(self._on_takes_changed)
@@ -286,6 +297,7 @@ class PerformanceTab(QWidget):
         """New models (any edit rebuilds them): a new session, where the character stands and the
         sliders kept."""
         built, old = self.context.built, self.session
+        self._show_notice(None)
         if self.recording:
             self.stop_recording()
         controller = built.controller()
@@ -296,7 +308,7 @@ class PerformanceTab(QWidget):
             self.session.taps.append(self.calibration.feed)
         self._set_figures(built)
         theta_names = [f"θ{j + 1} {built.pose.assignment.dof_of(j) or '—'}" for j in range(built.pose.k)]
-        n_phi = max(a.n_phi for a in built.actions)
+        n_phi = controller.max_phi
         self.sliders.set_models(theta_names, n_phi)
         self.monitors.set_models(theta_names, [f"φ{j + 1}" for j in range(n_phi)])
         if old is not None:
@@ -304,10 +316,24 @@ class PerformanceTab(QWidget):
             self._carry_inputs(old.manual, self.session.manual)
         else:
             self._camera = None
-        self._selected = self._shown_key = None
+        self._selected = self._shown_key = None  # no key pose shown yet: the next tick shows it
+        self.figure.set_visible(True)
+        self.key_figure.set_visible(False)
         self._pelvis = built.features.pelvis
         self.ticks.restart()
         self.tick()
+
+    def _on_build_failed(self, message: str) -> None:
+        if self.session is None:
+            self._show_notice(f"Cannot perform: {message}")
+        else:
+            self._show_notice(f"Performing the last built models; the project does not build: {message}")
+
+    def _show_notice(self, text: str | None) -> None:
+        """One line above the character (None hides it); the full text as its tooltip."""
+        self.notice.set_text(text or "", "#e0a040")
+        self.notice.setToolTip(text or "")
+        self.notice.setVisible(text is not None)
 
     def _carry_inputs(self, old, new) -> None:
         """The slider and selection inputs into the new session, as far as the new models have them."""

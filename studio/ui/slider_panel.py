@@ -32,6 +32,7 @@ class SliderPanel(QGroupBox):
         while self.grid.count():
             item = self.grid.takeAt(0)
             if item.widget() is not None and item.widget() is not self.execute:
+                item.widget().hide()  # at once: deleteLater waits for the event loop
                 item.widget().deleteLater()
         self.theta = [self._slider(row, name, self.theta_changed, j) for row, (j, name) in enumerate(enumerate(theta_names))]
         self.phi, self.phi_labels = [], []
