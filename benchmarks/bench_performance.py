@@ -117,7 +117,7 @@ def main() -> int:
 
     from studio.motion import bvh
     from studio.runtime.devices.replay import ReplayDevice
-    from studio.runtime.session import FrameMeter
+    from studio.runtime.timing import FrameMeter
     from studio.ui.app import application
     from studio.ui.context import ProjectContext
     from studio.ui.performance_tab import PerformanceTab
@@ -136,27 +136,27 @@ def main() -> int:
     tab.tick = _stamped(tab.tick, events, "tick")
     tab.timer.timeout.disconnect()
     tab.timer.timeout.connect(tab.tick)
-    tab.view.paintGL = _stamped(tab.view.paintGL, events, "paint")
-    tab.view.frameSwapped.connect(lambda: events.append(("swap", time.monotonic(), time.monotonic())))
+    tab.stage.view.paintGL = _stamped(tab.stage.view.paintGL, events, "paint")
+    tab.stage.view.frameSwapped.connect(lambda: events.append(("swap", time.monotonic(), time.monotonic())))
     device = ReplayDevice(RECORDINGS / f"{args.recording}.json", loop=True)
 
     def begin():
         tab.devices.attach(device)
-        tab.meter = FrameMeter(window=100_000)
+        tab.stage.meter = FrameMeter(window=100_000)
         events.clear()
         QTimer.singleShot(round(args.seconds * 1000), app.quit)
 
     QTimer.singleShot(1000, begin)  # let the window settle first
     app.exec()
     device.stop()
-    summary = tab.meter.summary()
+    summary = tab.stage.meter.summary()
     renderer = "?"
-    if tab.view.context() is not None:
-        tab.view.makeCurrent()
+    if tab.stage.view.context() is not None:
+        tab.stage.view.makeCurrent()
         from OpenGL import GL
 
         renderer = GL.glGetString(GL.GL_RENDERER).decode()
-        tab.view.doneCurrent()
+        tab.stage.view.doneCurrent()
     built = context.built
     print(f"project {folder.name}: {built.character.skeleton.num_joints} joints, {len(built.actions)} action "
           f"models; recording {args.recording} looped for {args.seconds:.0f} s; window {args.size}; "
@@ -164,7 +164,7 @@ def main() -> int:
     print(f"paints {summary['paints']}, device frames shown {summary['inputs']} ({tab.session.hand_frames} drained, "
           f"{device.dropped} dropped)")
     print(f"fps        p50 {summary['fps_p50']:6.1f}   p5 {summary['fps_p5']:6.1f}")
-    latencies = np.array(tab.meter.latencies) * 1000
+    latencies = np.array(tab.stage.meter.latencies) * 1000
     print(f"latency ms p50 {summary['latency_p50_ms']:6.1f}   p95 {summary['latency_p95_ms']:6.1f}   "
           f"max {latencies.max():6.1f}")
     stages = _stages(events)

@@ -11,13 +11,10 @@ from studio.runtime.controller import ActionState
 from studio.runtime.controls import Controls, read_controls_jsonl
 from studio.runtime.devices.replay import read_hand_stream
 from studio.runtime.leap import read_recording
-from studio.runtime.session import (
-    ControlsPlayback,
-    FrameMeter,
-    PerformanceSession,
-    TickClock,
-    next_take_stem,
-)
+from studio.runtime.playback import ControlsPlayback
+from studio.runtime.recorder import next_take_stem
+from studio.runtime.session import PerformanceSession
+from studio.runtime.timing import FrameMeter, TickClock
 
 
 class FakeClock:

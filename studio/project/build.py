@@ -21,7 +21,7 @@ from studio.motion.skeleton import Skeleton
 from studio.motion.units import estimate_scale
 from studio.runtime.calibration import Calibration
 from studio.runtime.controller import Controller, ControllerSettings
-from studio.runtime.performer import HandDriver
+from studio.runtime.hand_driver import HandDriver
 from studio.runtime.pipeline import InputSettings
 
 REFERENCE_FRAMES = 4000  # at most this many frames fit the reference rotations

@@ -116,6 +116,11 @@ class Controller:
     def executing(self) -> bool:
         return self.state in (ActionState.EXECUTING, ActionState.PAST_NO_RETURN)
 
+    def select(self, s: np.ndarray) -> ActionModel | None:
+        """The action model a step at control point s (2,) uses: Eq. 9, held while executing
+        (None without action models)."""
+        return self.actions[self.selector.update(s, self.executing)] if self.actions else None
+
     def step(self, controls: Controls, dt: float) -> CharacterPose:
         controls, dt = Controls.coerce(controls), _seconds(dt)
         selected = self.selector.update(controls.s, self.executing) if self.actions else None

@@ -6,47 +6,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from studio.model.action_model import ActionModel
-from studio.model.assignment import ACTION_DOFS, Assignment
 from studio.model.export import poses_to_motion
 from studio.motion.motion import Motion
 
-from .calibration import Calibration
 from .controller import CharacterPose, Controller
 from .controls import Controls
+from .hand_driver import HandDriver
 from .hands import HandFrame
-from .pipeline import InputPipeline, InputSettings
-
-
-def component_dofs(assignment: Assignment, k: int) -> list[str | None]:
-    """For each of k components, the hand DOF that drives it (None where none does)."""
-    return [assignment.dof_of(j) for j in range(k)]
-
-
-class HandDriver:
-    """Device samples -> Controls for a project's models (METHOD Table 2, through the models'
-    component assignments and their signs)."""
-
-    def __init__(self, controller: Controller, calibration: Calibration | None = None,
-                 settings: InputSettings | None = None):
-        self.controller = controller
-        pose = controller.pose_model
-        self.k = pose.k
-        self.pipeline = InputPipeline(calibration, settings, component_dofs(pose.assignment, self.k), ACTION_DOFS)
-        self.signs = np.array([pose.assignment.sign.get(d, 1.0) if d else 1.0
-                               for d in component_dofs(pose.assignment, self.k)])
-
-    def feed(self, frame: HandFrame) -> None:
-        self.pipeline.feed(frame)
-
-    def controls(self) -> Controls:
-        """The latest controls, φ ordered for the currently selected action model."""
-        raw = self.pipeline.controls(self.k, len(ACTION_DOFS))
-        actions = self.controller.actions
-        model: ActionModel | None = actions[self.controller.selector.current or 0] if actions else None
-        fingers = dict(zip(ACTION_DOFS, raw.phi))
-        phi = [fingers.get(model.assignment.dof_of(j), 0.0) for j in range(model.n_phi)] if model else []
-        return Controls(raw.theta * self.signs, np.array(phi), raw.t, raw.s, False)
 
 
 @dataclass

@@ -17,9 +17,19 @@ from PySide6.QtWidgets import (
 from studio.project import commands
 from studio.runtime.calibration import Calibration
 from studio.runtime.hands import SIDES, HandFrame
-from studio.runtime.session import CALIBRATION_STEPS, CalibrationCapture
+from studio.runtime.calibration_capture import CALIBRATION_STEPS, CalibrationCapture
 
 from .context import ProjectContext
+
+STEP_TEXTS = {
+    "neutral": ("Neutral hands", "Hold both hands relaxed above the device, where a performance starts."),
+    "reach": ("Range of reach", "Move both hands over the whole range you will use: left and right, up and "
+              "down, forward and back."),
+    "relaxed": ("Fingers relaxed", "Keep the hands still, the fingers relaxed and slightly bent."),
+    "bent": ("Fingers bent", "Make fists: bend every finger as far as it goes."),
+    "extended": ("Fingers extended", "Open the hands flat: stretch every finger out."),
+}
+"""Per calibration step (studio.runtime.calibration_capture.CALIBRATION_STEPS): title, instruction."""
 
 
 class CalibrationDialog(QDialog):
@@ -34,8 +44,8 @@ class CalibrationDialog(QDialog):
         self.step = 0
         self.steps = QListWidget()
         self.steps.setFixedWidth(self.steps.fontMetrics().horizontalAdvance("✓ Fingers extended") + 36)
-        for _, title, _, _ in CALIBRATION_STEPS:
-            self.steps.addItem(title)
+        for key, _ in CALIBRATION_STEPS:
+            self.steps.addItem(STEP_TEXTS[key][0])
         self.instruction = QLabel()
         self.instruction.setWordWrap(True)
         self.instruction.setMinimumWidth(320)
@@ -97,7 +107,8 @@ class CalibrationDialog(QDialog):
             self._update()
 
     def _update(self) -> None:
-        key, title, instruction, seconds = CALIBRATION_STEPS[self.step]
+        key, seconds = CALIBRATION_STEPS[self.step]
+        title, instruction = STEP_TEXTS[key]
         capturing = self.capture.current == key
         self.instruction.setText(f"<b>{self.step + 1}. {title}</b><br>{instruction}")
         self.progress.setRange(0, round(seconds * 10))
@@ -107,10 +118,10 @@ class CalibrationDialog(QDialog):
         self.counts.setText(" · ".join(f"{side} hand: {counts[side]} samples" for side in SIDES))
         self.capture_button.setText("Capturing…" if capturing else ("Capture again" if self.capture.done(key) else "Capture"))
         self.capture_button.setEnabled(not capturing)
-        for row, (step_key, step_title, _, _) in enumerate(CALIBRATION_STEPS):
+        for row, (step_key, _) in enumerate(CALIBRATION_STEPS):
             mark = "✓ " if self.capture.done(step_key) else ("● " if self.capture.current == step_key else "   ")
-            self.steps.item(row).setText(mark + step_title)
-        complete = all(self.capture.done(k) for k, *_ in CALIBRATION_STEPS)
+            self.steps.item(row).setText(mark + STEP_TEXTS[step_key][0])
+        complete = all(self.capture.done(k) for k, _ in CALIBRATION_STEPS)
         self.store.setEnabled(complete)
         self.result.setText(self._summary() if complete else "")
 

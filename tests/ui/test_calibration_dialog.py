@@ -11,7 +11,7 @@ from PySide6.QtCore import Qt
 
 from studio.runtime.calibration import Calibration
 from studio.runtime.leap import read_recording
-from studio.runtime.session import CALIBRATION_STEPS, NEUTRAL_STEPS
+from studio.runtime.calibration_capture import CALIBRATION_STEPS, NEUTRAL_STEPS
 from studio.ui.calibration_dialog import CalibrationDialog
 from studio.ui.context import ProjectContext
 
@@ -41,7 +41,7 @@ def test_the_steps_make_a_calibration_that_is_stored_and_undone(qtbot, context, 
     qtbot.addWidget(dialog)
     dialog.show()
     fed = {}
-    for row, (key, _, _, seconds) in enumerate(CALIBRATION_STEPS):
+    for row, (key, seconds) in enumerate(CALIBRATION_STEPS):
         assert dialog.step == row and not dialog.store.isEnabled()
         qtbot.mouseClick(dialog.capture_button, Qt.MouseButton.LeftButton)
         assert not dialog.capture_button.isEnabled()  # capturing
@@ -59,7 +59,7 @@ def test_the_steps_make_a_calibration_that_is_stored_and_undone(qtbot, context, 
     right = calibration.right
     neutral_palms = np.array([f.right.palm_position for k in NEUTRAL_STEPS for f in fed[k]])
     np.testing.assert_allclose(right.palm_neutral, np.median(neutral_palms, axis=0))
-    sweep_palms = np.array([f.right.palm_position for k, *_ in CALIBRATION_STEPS if k not in NEUTRAL_STEPS
+    sweep_palms = np.array([f.right.palm_position for k, _ in CALIBRATION_STEPS if k not in NEUTRAL_STEPS
                             for f in fed[k]])
     np.testing.assert_allclose(right.palm_range,
                                np.maximum(np.abs(sweep_palms - right.palm_neutral).max(axis=0), 20.0))
@@ -83,7 +83,7 @@ def test_a_hand_never_seen_keeps_its_calibration(qtbot, context, data_dir):
     stream = endless(frames)
     dialog = CalibrationDialog(context)
     qtbot.addWidget(dialog)
-    for key, *_ in CALIBRATION_STEPS:
+    for key, _ in CALIBRATION_STEPS:
         dialog.start_capture()
         while dialog.capture.current == key:
             dialog.feed([next(stream)])

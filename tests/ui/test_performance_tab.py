@@ -11,7 +11,7 @@ from PySide6.QtCore import QPointF, Qt
 
 from studio.motion import bvh
 from studio.runtime.controller import ActionState
-from studio.runtime.session import TickClock
+from studio.runtime.timing import TickClock
 from studio.ui.context import ProjectContext
 from studio.ui.performance_tab import PerformanceTab
 
@@ -69,9 +69,9 @@ def test_a_theta_slider_moves_the_character_and_its_monitor(tab):
     after = run(3).global_positions
     assert tab.session.controls.theta[0] == pytest.approx(0.8)
     assert np.linalg.norm(after - before, axis=-1).max() > 0.05  # some joint moved more than 5 cm
-    np.testing.assert_allclose(tab.figure.positions, after)  # and the figure shows it
+    np.testing.assert_allclose(tab.stage.figure.positions, after)  # and the figure shows it
     assert tab.monitors.theta.values[0] == pytest.approx(0.8)
-    assert tab.key_figure.bones.visible()  # idle: the red key pose is shown
+    assert tab.stage.key_figure.bones.visible()  # idle: the red key pose is shown
 
 
 def test_a_double_click_in_the_selection_space_executes_the_action(tab, qtbot):
@@ -90,7 +90,7 @@ def test_a_double_click_in_the_selection_space_executes_the_action(tab, qtbot):
         out = run(1)
         states.append(out.state)
         times.append(out.t if out.action else 0.0)
-        key_shown.append(tab.key_figure.bones.visible())
+        key_shown.append(tab.stage.key_figure.bones.visible())
         if out.state is ActionState.IDLE:
             break
     assert tab.session.manual.s == pytest.approx(jab, abs=0.03)
@@ -109,9 +109,9 @@ def test_a_replayed_recording_drives_the_character_and_the_monitors(tab, qtbot, 
     qtbot.wait(100)
     assert np.abs(tab.session.controls.theta).max() > 0.1
     assert np.abs(tab.monitors.theta.values).max() > 0.1
-    assert np.linalg.norm(tab.figure.positions - first, axis=-1).max() > 0.02
+    assert np.linalg.norm(tab.stage.figure.positions - first, axis=-1).max() > 0.02
     assert tab.devices.status.text == "connected · hands L✓ R✓"
-    summary = tab.meter.summary()
+    summary = tab.stage.meter.summary()
     assert summary["paints"] > 20 and summary["inputs"] > 100  # device frames carried to paints
     assert 0 < summary["latency_p50_ms"] < 500
     assert "fps" in tab.monitors.rate.text
@@ -126,20 +126,20 @@ def test_record_stop_export_and_undo(tab, qtbot, tmp_path):
     run = manual_ticks(tab, dt=1 / 50)
     tab.sliders.theta[1].setValue(-60)
     qtbot.mouseClick(tab.takes.record, Qt.MouseButton.LeftButton)
-    assert tab.recording
+    assert tab.take_actions.recording
     run(75)
     qtbot.mouseClick(tab.takes.record, Qt.MouseButton.LeftButton)
-    assert not tab.recording
+    assert not tab.take_actions.recording
     project = tab.context.project
     [record] = project.performance.takes
     assert record["file"] == "takes/take-001.bvh" and record["frames"] == 75
     assert tab.takes.takes.count() == 1
     exported = tmp_path / "exported.bvh"
-    tab.export_take(0, exported)
+    tab.take_actions.export(0, exported)
     motion = bvh.load(exported)
     assert motion.num_frames == 75 and motion.frame_time == pytest.approx(1 / 50)
     assert motion.skeleton.names == tab.context.built.character.skeleton.names
-    tab.replay_take(0)
+    tab.take_actions.replay(0)
     out = run(5)
     assert tab.session.playback is not None and tab.session.controls.theta[1] == pytest.approx(-0.6)
     tab.context.undo.undo()
@@ -165,9 +165,9 @@ def test_a_device_that_goes_away_holds_the_pose_and_says_so(tab, qtbot, data_dir
     qtbot.waitUntil(lambda: tab.devices.status.text.startswith("disconnected"), timeout=1000)
     assert tab.session.hand_frames == frames
     assert tab.devices.counts.text == f"{frames} frames · 3 malformed · 0 dropped"
-    held = tab.figure.positions.copy()
+    held = tab.stage.figure.positions.copy()
     qtbot.wait(200)
-    np.testing.assert_allclose(tab.figure.positions, held)  # the pose holds at the last input
+    np.testing.assert_allclose(tab.stage.figure.positions, held)  # the pose holds at the last input
     assert tab.session.output.state is ActionState.IDLE
 
 
@@ -177,8 +177,8 @@ def test_space_executes_a_walk_that_moves_the_character_and_reset_brings_it_back
     run(1)
     with qtbot.waitActive(tab):
         tab.activateWindow()
-    tab.view.setFocus()
-    qtbot.keyClick(tab.view, Qt.Key.Key_Space)
+    tab.stage.view.setFocus()
+    qtbot.keyClick(tab.stage.view, Qt.Key.Key_Space)
     assert tab.session.manual.pending_execute
     states = []
     for _ in range(200):
@@ -206,7 +206,7 @@ def test_a_real_websocket_stream_drives_the_tab_and_it_survives_the_server_going
     document = json.loads((data_dir / HANDS / "three-claps.json").read_text())
     messages = [json.dumps(frame) for frame in document["frames"]]
     server = LeapServer(messages, interval=0.009)  # the recording's ~110 Hz
-    first = tab.figure.positions.copy()
+    first = tab.stage.figure.positions.copy()
     tab.devices.select("Ultraleap (WebSocket)", f"ws://127.0.0.1:{server.port}/v6.json")
     assert tab.devices.start()
     selected = []
@@ -214,16 +214,16 @@ def test_a_real_websocket_stream_drives_the_tab_and_it_survives_the_server_going
         qtbot.wait(50)
         selected.append(tab.session.output.selected)
     assert tab.session.hand_frames > 200
-    assert np.linalg.norm(tab.figure.positions - first, axis=-1).max() > 0.02  # the character moved
+    assert np.linalg.norm(tab.stage.figure.positions - first, axis=-1).max() > 0.02  # the character moved
     assert len(set(selected)) >= 2  # the left hand's x/y moved the selection between models
     assert tab.devices.status.text.startswith("connected")
 
     port = server.port
     server.kill()
     qtbot.waitUntil(lambda: tab.devices.status.text.startswith("disconnected"), timeout=3000)
-    held = tab.figure.positions.copy()
+    held = tab.stage.figure.positions.copy()
     qtbot.wait(200)
-    np.testing.assert_allclose(tab.figure.positions, held)  # the pose holds, no exception
+    np.testing.assert_allclose(tab.stage.figure.positions, held)  # the pose holds, no exception
     frames = tab.session.hand_frames
 
     again = LeapServer(messages[:100], interval=0.009, port=port)

@@ -1,0 +1,92 @@
+"""The performance's 3D stage: the character and its red key pose, the camera that follows the
+pelvis, and the frame meter that closes each shown input's latency when the GL frame is swapped."""
+from __future__ import annotations
+
+import numpy as np
+
+from studio.runtime.timing import FrameMeter
+
+from .viewport import SkeletonView
+
+KEY_POSE_COLOR = (0.95, 0.25, 0.2, 0.9)
+CAMERA_DISTANCE = 3.4
+FOLLOW_S = 0.3
+
+
+class PerformanceStage:
+    """`show(...)` per tick sets only what changed; a still character costs no GL frame."""
+
+    def __init__(self) -> None:
+        self.view = SkeletonView()
+        self.view.setCameraPosition(distance=CAMERA_DISTANCE)
+        self.figure = self.key_figure = None
+        self.meter = FrameMeter()
+        self._parents: np.ndarray | None = None
+        self._shown_key = None
+        self._camera: np.ndarray | None = None
+        self._unpainted: list[float] = []
+        self._drawn = False
+        self.view.frameSwapped.connect(self._on_frame_swapped)
+
+    def set_skeleton(self, parents: np.ndarray, hidden) -> None:
+        """The figures of a skeleton (`hidden`: joints not drawn), kept when the skeleton is the
+        same; the character shown, the key pose hidden until a `show` gives one."""
+        if self._parents is None or self._parents.shape != parents.shape or (self._parents != parents).any():
+            for figure in (self.figure, self.key_figure):
+                if figure is not None:
+                    self.view.removeItem(figure.bones)
+                    self.view.removeItem(figure.joints)
+            self.key_figure = self.view.add_figure(parents, KEY_POSE_COLOR, 2.0, hidden)
+            self.figure = self.view.add_figure(parents, hidden=hidden)
+            self._parents = parents.copy()
+        self.figure.set_visible(True)
+        self.key_figure.set_visible(False)
+        self._shown_key = None
+
+    def hide_figures(self) -> None:
+        """No character until the next skeleton's first `show`."""
+        for figure in (self.figure, self.key_figure):
+            if figure is not None:
+                figure.set_visible(False)
+        self._shown_key = None
+
+    def reset_camera(self) -> None:
+        """The camera jumps to the pelvis at the next `show` instead of easing there."""
+        self._camera = None
+
+    def show(self, positions: np.ndarray, key: np.ndarray | None, pelvis: int, dt: float,
+             arrivals: list[float]) -> None:
+        """The character's (J, 3) positions, the key pose (None: hidden), the camera eased toward
+        the pelvis over dt; `arrivals` are the input times this pose shows (for the meter)."""
+        changed = not np.array_equal(positions, self.figure.positions)
+        if changed:
+            self.figure.set_pose(positions)
+        if key is not self._shown_key:
+            changed = True
+            self._shown_key = key
+            self.key_figure.set_visible(key is not None)
+            if key is not None:
+                self.key_figure.set_pose(key)
+        changed |= self._follow(positions[pelvis], dt)
+        if changed:  # else nothing is painted
+            self._unpainted.extend(arrivals)
+            self._drawn = True
+
+    def _follow(self, pelvis: np.ndarray, dt: float) -> bool:
+        """Ease the camera toward the pelvis over the ground (time constant FOLLOW_S); True if it moved."""
+        if self._camera is None:
+            self._camera = pelvis.copy()
+        else:
+            step = (pelvis - self._camera) * min(1.0, dt / FOLLOW_S)
+            if np.abs(step).max() < 1e-5:
+                return False
+            self._camera += step
+        self.view.follow(self._camera)
+        return True
+
+    def _on_frame_swapped(self) -> None:
+        """The first composition after a shown change closes its inputs; others (a panel repainting) do not count."""
+        if self._drawn:
+            self._drawn = False
+            self.meter.painted(self._unpainted)
+            self._unpainted = []
