@@ -9,7 +9,9 @@ from studio.motion import bvh
 from studio.project import load_project
 from studio.runtime.controls import read_controls_jsonl
 from studio.runtime.devices.replay import load_stream
+from studio.runtime.devices.base import DeviceUnavailable
 from studio.runtime.performer import perform_controls, perform_hands
+from studio.runtime.vmc import VmcSender, parse_address, play, rig_for
 
 
 def _load_built(project: Path):
@@ -53,10 +55,29 @@ def _is_controls_file(path: Path) -> bool:
     return False
 
 
-def perform(project: Path, stream: Path, output: Path | None, report: bool) -> int:
-    """Re-perform a hand stream (a Leap recording or a take's hand stream recorded by studio) or a
-    controls file; optionally write the take as BVH."""
+def _stream(take, controller, address: tuple[str, int]) -> None:
+    """Send the take's poses to a VMC receiver at their real rate (Ctrl+C stops it)."""
+    sender = VmcSender(rig_for(controller), *address)
+    sender.start()
+    if sender.status.startswith("error"):
+        raise ValueError(f"VMC output: {sender.status[len('error: '):]}")
+    print(f"studio perform: sending {len(take)} poses to {sender.address} over VMC", file=sys.stderr)
     try:
+        seconds = play(((dt, out.pose) for dt, _, out in take.steps), sender)
+    except KeyboardInterrupt:
+        seconds = None
+    finally:
+        sender.stop()
+    failed = f", {sender.failed} failed" if sender.failed else ""
+    took = "stopped" if seconds is None else f"in {seconds:.2f} s"
+    print(f"studio perform: sent {sender.sent} bundles {took}{failed}", file=sys.stderr)
+
+
+def perform(project: Path, stream: Path, output: Path | None, report: bool, vmc: str | None = None) -> int:
+    """Re-perform a hand stream (a Leap recording or a take's hand stream recorded by studio) or a
+    controls file; optionally write the take as BVH and stream it live to a VMC receiver at HOST:PORT."""
+    try:
+        address = None if vmc is None else parse_address(vmc)
         built = _load_built(project)
         controller = built.controller()
         if _is_controls_file(stream):
@@ -67,7 +88,9 @@ def perform(project: Path, stream: Path, output: Path | None, report: bool) -> i
             take = perform_hands(controller, frames, built.hand_driver(controller))
         if output is not None:
             bvh.save(take.to_motion(built.character), output)
-    except (ValueError, OSError) as error:
+        if address is not None:
+            _stream(take, controller, address)
+    except (ValueError, OSError, DeviceUnavailable) as error:
         print(f"studio perform: {error}", file=sys.stderr)
         return 1
     if report:

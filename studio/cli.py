@@ -5,6 +5,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from studio import DISTRIBUTION, __version__
+
 DEMO_PROJECT = Path(__file__).resolve().parent.parent / "projects" / "demo"
 
 
@@ -29,11 +31,12 @@ def _build(args: argparse.Namespace) -> int:
 def _perform(args: argparse.Namespace) -> int:
     from studio.batch import perform
 
-    return perform(args.project, args.input, args.output, args.report)
+    return perform(args.project, args.input, args.output, args.report, args.vmc)
 
 
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="studio", description=__doc__)
+    parser.add_argument("--version", action="version", version=f"studio {__version__} ({DISTRIBUTION})")
     sub = parser.add_subparsers(dest="command")
     gui = sub.add_parser("gui", help="open the project editor (the default)")
     gui.add_argument("project", nargs="?", type=Path, default=DEMO_PROJECT)
@@ -52,6 +55,8 @@ def _parser() -> argparse.ArgumentParser:
                          "or a take's .hands.jsonl) or a controls file (JSON Lines with dt, theta, phi, t, s, execute)")
     perform.add_argument("--output", type=Path, help="write the take as BVH on the character's skeleton")
     perform.add_argument("--report", action="store_true", help="print per-action counts and the path length")
+    perform.add_argument("--vmc", metavar="HOST:PORT", nargs="?", const="127.0.0.1:39539",
+                         help="stream the take live over the VMC protocol at its real rate (default 127.0.0.1:39539)")
     perform.set_defaults(func=_perform)
     return parser
 

@@ -163,5 +163,5 @@ def test_stop_is_prompt_and_frees_the_port():
 
 def test_missing_python_osc_says_which_extra(monkeypatch):
     monkeypatch.setitem(sys.modules, "pythonosc.dispatcher", None)
-    with pytest.raises(DeviceUnavailable, match=r"pip install 'studio\[osc\]'"):
+    with pytest.raises(DeviceUnavailable, match=r"pip install 'handpuppet-studio\[osc\]'"):
         OscDevice()

@@ -142,5 +142,5 @@ def test_bad_url_and_missing_package_say_so(monkeypatch):
     with pytest.raises(ValueError, match="ws or wss"):
         UltraleapDevice("http://127.0.0.1:6437/v6.json")
     monkeypatch.setitem(sys.modules, "websockets.asyncio.client", None)
-    with pytest.raises(DeviceUnavailable, match=r"pip install 'studio\[ultraleap\]'"):
+    with pytest.raises(DeviceUnavailable, match=r"pip install 'handpuppet-studio\[ultraleap\]'"):
         UltraleapDevice()

@@ -145,5 +145,5 @@ def test_missing_camera_keeps_trying_without_raising(mediapipe, tmp_path):
 
 def test_missing_mediapipe_says_which_extra(monkeypatch):
     monkeypatch.setitem(sys.modules, "mediapipe.python.solutions.hands", None)
-    with pytest.raises(DeviceUnavailable, match=r"pip install 'studio\[webcam\]'"):
+    with pytest.raises(DeviceUnavailable, match=r"pip install 'handpuppet-studio\[webcam\]'"):
         WebcamDevice()

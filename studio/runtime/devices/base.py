@@ -25,6 +25,7 @@ from dataclasses import dataclass
 from enum import Enum
 from types import ModuleType
 
+from studio import DISTRIBUTION
 from studio.runtime.hands import HandFrame
 from studio.runtime.leap import ParseStats
 
@@ -35,13 +36,13 @@ class DeviceUnavailable(RuntimeError):
     """The optional package a device needs is not installed."""
 
 
-def require(module: str, package: str, extra: str) -> ModuleType:
+def require(module: str, package: str, extra: str, needed_by: str = "this device") -> ModuleType:
     """Import an optional module, or DeviceUnavailable naming the extra that installs it."""
     try:
         return importlib.import_module(module)
     except ImportError:
         raise DeviceUnavailable(
-            f"this device needs the optional package {package}: pip install 'studio[{extra}]'"
+            f"{needed_by} needs the optional package {package}: pip install '{DISTRIBUTION}[{extra}]'"
         ) from None
 
 

@@ -1,4 +1,4 @@
-"""OSC receiver for glove software and other trackers (UDP, python-osc, studio[osc]).
+"""OSC receiver for glove software and other trackers (UDP, python-osc, handpuppet-studio[osc]).
 
 Address scheme (SIDE is `left` or `right`; numbers are OSC int32, float32 or float64):
 

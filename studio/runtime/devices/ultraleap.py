@@ -7,7 +7,7 @@ one JSON frame per tracking frame. Like LeapJS, the client says after connecting
 the focus) and {"focused": true}. Frames are parsed by studio.runtime.leap.parse_message; bad
 ones are counted in `stats` and dropped. When the server goes away the device says
 "disconnected" and connects again by itself, waiting reconnect_min_s, doubling up to
-reconnect_max_s between tries. Needs the optional package websockets (studio[ultraleap]).
+reconnect_max_s between tries. Needs the optional package websockets (handpuppet-studio[ultraleap]).
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Webcam hand tracking with MediaPipe Hands (studio[webcam]: mediapipe 0.10.14, OpenCV).
+"""Webcam hand tracking with MediaPipe Hands (handpuppet-studio[webcam]: mediapipe 0.10.14, OpenCV).
 
 MediaPipe finds up to two hands per camera image and gives 21 landmarks each (0 wrist; then
 per finger, thumb to pinky, 4 points: for the thumb CMC, MCP, IP, tip, for the others MCP, PIP,
