@@ -17,6 +17,8 @@ if [ -n "${missing// /}" ]; then
 fi
 [ -x .venv/bin/python ] || python3 -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
+# before its rename the distribution was called "studio": drop that editable install of this checkout
+.venv/bin/python -m pip show -q studio >/dev/null 2>&1 && .venv/bin/python -m pip uninstall -q -y studio
 spec="."
 [ $# -gt 0 ] && spec=".[$1]"
 .venv/bin/python -m pip install -q -e "$spec"
