@@ -73,9 +73,11 @@ def _stream(take, controller, address: tuple[str, int]) -> None:
     print(f"studio perform: sent {sender.sent} bundles {took}{failed}", file=sys.stderr)
 
 
-def perform(project: Path, stream: Path, output: Path | None, report: bool, vmc: str | None = None) -> int:
+def perform(project: Path, stream: Path, output: Path | None, report: bool, vmc: str | None = None,
+            fps: float | None = None) -> int:
     """Re-perform a hand stream (a Leap recording or a take's hand stream recorded by studio) or a
-    controls file; optionally write the take as BVH and stream it live to a VMC receiver at HOST:PORT."""
+    controls file; optionally write the take as BVH at `fps` (default: the project's capture rate)
+    and stream it live to a VMC receiver at HOST:PORT."""
     try:
         address = None if vmc is None else parse_address(vmc)
         built = _load_built(project)
@@ -87,7 +89,7 @@ def perform(project: Path, stream: Path, output: Path | None, report: bool, vmc:
             frames, stats = load_stream(stream)
             take = perform_hands(controller, frames, built.hand_driver(controller))
         if output is not None:
-            bvh.save(take.to_motion(built.character), output)
+            bvh.save(take.to_motion(built.character, fps or built.capture_fps), output)
         if address is not None:
             _stream(take, controller, address)
     except (ValueError, OSError, DeviceUnavailable) as error:

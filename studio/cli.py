@@ -28,10 +28,20 @@ def _build(args: argparse.Namespace) -> int:
     return build(args.project, as_json=args.json)
 
 
+def _positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"expected a number of frames per second > 0, got {text!r}")
+    return value
+
+
 def _perform(args: argparse.Namespace) -> int:
     from studio.batch import perform
 
-    return perform(args.project, args.input, args.output, args.report, args.vmc)
+    return perform(args.project, args.input, args.output, args.report, vmc=args.vmc, fps=args.fps)
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -54,6 +64,8 @@ def _parser() -> argparse.ArgumentParser:
     perform.add_argument("--input", type=Path, required=True, help="a hand stream (Leap recording .json/.json.lz/.jsonl, "
                          "or a take's .hands.jsonl) or a controls file (JSON Lines with dt, theta, phi, t, s, execute)")
     perform.add_argument("--output", type=Path, help="write the take as BVH on the character's skeleton")
+    perform.add_argument("--fps", type=_positive, metavar="N", help="frames per second of the BVH, one frame "
+                         "every 1/N s of the performance's time (default: the project's capture rate)")
     perform.add_argument("--report", action="store_true", help="print per-action counts and the path length")
     perform.add_argument("--vmc", metavar="HOST:PORT", nargs="?", const="127.0.0.1:39539",
                          help="stream the take live over the VMC protocol at its real rate (default 127.0.0.1:39539)")

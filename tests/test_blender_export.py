@@ -19,9 +19,11 @@ _open = builtins.open
 importer.open = lambda file, mode="r", *a, **k: _open(file, mode.replace("U", ""), *a, **k)
 path, out, frames = sys.argv[sys.argv.index("--") + 1:]
 bpy.ops.import_anim.bvh(filepath=path, axis_forward="Y", axis_up="Z", global_scale=1,
-                        rotate_mode="QUATERNION", update_scene_fps=False, update_scene_duration=True)
+                        rotate_mode="QUATERNION", update_scene_fps=True, update_scene_duration=True)
 rig, scene = bpy.context.selected_objects[0], bpy.context.scene
-result = {}
+first, last = rig.animation_data.action.frame_range
+result = {"render_fps": scene.render.fps, "fps": scene.render.fps / scene.render.fps_base,
+          "frames": round(last - first) + 1}
 for f in json.loads(frames):
     scene.frame_set(scene.frame_start + f)
     result[f] = {b.name: list(rig.matrix_world @ b.head) for b in rig.pose.bones}
@@ -30,20 +32,25 @@ json.dump(result, open(out, "w"))
 
 
 @pytest.mark.skipif(shutil.which("blender") is None, reason="Debian's blender is not installed")
-def test_blender_opens_an_exported_take_with_the_same_joint_positions(small_built, tmp_path):
+def test_blender_opens_a_30_fps_take_at_30_fps_with_the_same_joint_positions(small_built, tmp_path):
     k = small_built.pose.k
-    steps = [(1 / 30, Controls(np.sin(np.arange(k) + i / 10), np.zeros(3), t=0.0, s=np.array([0.5, 0.0])))
-             for i in range(60)]
+    dts = np.random.default_rng(5).uniform(0.008, 0.040, 80)  # display-like ticks
+    steps = [(dt, Controls(np.sin(np.arange(k) + i / 10), np.zeros(3), t=0.0, s=np.array([0.5, 0.0])))
+             for i, dt in enumerate(dts)]
     take = perform_controls(small_built.controller(), steps)
     path = tmp_path / "take.bvh"
-    bvh.save(take.to_motion(small_built.character), path)
+    bvh.save(take.to_motion(small_built.character, 30), path)
     (tmp_path / "read.py").write_text(SCRIPT)
-    frames = [0, 30, 59]
+    last = round(take.duration * 30)
+    frames = [0, last // 2, last]
     subprocess.run(["blender", "-b", "--factory-startup", "--python-exit-code", "1", "--python",
                     str(tmp_path / "read.py"), "--", str(path), str(tmp_path / "out.json"), json.dumps(frames)],
                    check=True, capture_output=True, timeout=120)
     seen = json.loads((tmp_path / "out.json").read_text())
     ours = bvh.load(path)
+    assert seen["render_fps"] == 30 and seen["fps"] == pytest.approx(30, abs=1e-5)  # the scene at the take's rate
+    assert seen["frames"] == ours.num_frames == last + 1
+    assert abs(last / 30 - take.duration) <= 0.5 / 30
     positions = ours.global_positions()
     for f in frames:
         blender = np.array([seen[str(f)][name] for name in ours.skeleton.names])

@@ -19,13 +19,13 @@ def _controls_file(path, steps):
 
 
 def test_zero_controls_file_exports_the_average_pose(small_project, small_built, tmp_path, capsys):
-    stream = _controls_file(tmp_path / "zero.jsonl", [{"dt": 1 / 60}] * 120)
+    stream = _controls_file(tmp_path / "zero.jsonl", [{"dt": 1 / 60}] * 121)
     out = tmp_path / "take.bvh"
     assert main(["perform", str(small_project), "--input", str(stream), "--output", str(out), "--report"]) == 0
     report = json.loads(capsys.readouterr().out)
-    assert report["steps"] == 120 and report["actions"] == {} and report["character_path_m"] == 0.0
-    motion = bvh.load(out)
-    assert motion.num_frames == 120 and motion.frame_time == pytest.approx(1 / 60)
+    assert report["steps"] == 121 and report["actions"] == {} and report["character_path_m"] == 0.0
+    motion = bvh.load(out)  # at the project's capture rate, Bandai's 30 fps: 2 s from the first pose to the last
+    assert motion.num_frames == 61 and motion.frame_time == pytest.approx(1 / 30, abs=1e-9)
     average = small_built.pose.synthesize(np.zeros(small_built.pose.k)).global_positions
     positions = motion.global_positions() * small_built.character.metres_per_unit
     body = [j for j in range(positions.shape[1]) if j not in small_built.features.ancestors]
@@ -40,7 +40,7 @@ def test_exported_take_reproduces_the_poses_seen(small_project, small_built, tmp
     from studio.runtime.performer import perform_controls
 
     take = perform_controls(small_built.controller(), read_controls_jsonl(stream, small_built.pose.k, 3))
-    motion = take.to_motion(small_built.character)
+    motion = take.to_motion(small_built.character, 60)  # the steps' own rate: a frame per step
     bvh.save(motion, tmp_path / "walk.bvh")
     again = bvh.load(tmp_path / "walk.bvh").global_positions() * 0.01
     seen = np.stack([o.pose.global_positions for _, _, o in take.steps])
@@ -57,7 +57,7 @@ def test_bvhio_opens_an_exported_take(small_built, tmp_path):
 
     k = small_built.pose.k
     take = perform_controls(small_built.controller(), [(1 / 30, Controls(np.full(k, 0.3), np.zeros(3)))] * 10)
-    bvh.save(take.to_motion(small_built.character), tmp_path / "t.bvh")
+    bvh.save(take.to_motion(small_built.character, 30), tmp_path / "t.bvh")
     container = bvhio.readAsBvh(str(tmp_path / "t.bvh"))
     assert container.FrameCount == 10
     assert container.Root.Name == "joint_Root"
@@ -69,9 +69,18 @@ def test_a_real_recording_drives_perform_end_to_end(small_project, data_dir, tmp
                  "--report"]) == 0
     report = json.loads(capsys.readouterr().out)
     assert report["steps"] == 403 and report["input"]["frames"] == 403 and report["input"]["malformed"] == 0
-    motion = bvh.load(out)
-    assert motion.num_frames == 403
-    assert motion.frame_time == pytest.approx(3.72 / 403, rel=0.05)  # the recording's ~108 Hz
+    motion = bvh.load(out)  # the recording's 403 frames at ~108 Hz, written at the project's 30 fps
+    duration = report["duration_s"]
+    assert motion.frame_time == pytest.approx(1 / 30, abs=1e-9)
+    assert abs((motion.num_frames - 1) / 30 - duration) <= 0.5 / 30 and 3.6 < duration < 3.8
+    out60 = tmp_path / "claps60.bvh"
+    assert main(["perform", str(small_project), "--input", str(data_dir / CLAPS), "--output", str(out60),
+                 "--fps", "60"]) == 0
+    assert bvh.load(out60).frame_time == pytest.approx(1 / 60, abs=1e-9)
+    assert abs((bvh.load(out60).num_frames - 1) / 60 - duration) <= 0.5 / 60
+    with pytest.raises(SystemExit):
+        main(["perform", str(small_project), "--input", str(data_dir / CLAPS), "--fps", "0"])
+    assert "expected a number of frames per second > 0, got '0'" in capsys.readouterr().err
 
 
 def _pushed(frames, shift_mm, after_s):
@@ -117,4 +126,5 @@ def test_a_hand_stream_recorded_by_studio_replays_the_same_take(small_project, d
         out = tmp_path / f"run{len(runs)}.bvh"
         assert main(["perform", str(small_project), "--input", str(source), "--output", str(out)]) == 0
         runs.append(bvh.load(out).global_positions())
-    assert runs[0].shape[0] == 200 and np.array_equal(runs[0], runs[1])  # deterministic re-performance
+    assert abs(runs[0].shape[0] - 1 - 30 * (frames[199].timestamp - frames[0].timestamp)) <= 0.5
+    assert np.array_equal(runs[0], runs[1])  # deterministic re-performance

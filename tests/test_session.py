@@ -12,7 +12,7 @@ from studio.runtime.controls import Controls, read_controls_jsonl
 from studio.runtime.devices.replay import read_hand_stream
 from studio.runtime.leap import read_recording
 from studio.runtime.playback import ControlsPlayback
-from studio.runtime.recorder import next_take_stem
+from studio.runtime.recorder import next_take_stem, take_motion
 from studio.runtime.session import PerformanceSession
 from studio.runtime.timing import FrameMeter, TickClock
 
@@ -134,11 +134,17 @@ def test_a_take_saved_and_replayed(session, small_built, tmp_path):
         if i == 10:
             session.manual.execute()
         session.step(1 / 30)
-    record = session.stop_recording().save(tmp_path, next_take_stem(tmp_path / "takes"), small_built.character)
+    record = session.stop_recording().save(tmp_path, next_take_stem(tmp_path / "takes"), small_built.character, 30)
     assert record["file"] == "takes/take-001.bvh" and record["frames"] == 90
     assert next_take_stem(tmp_path / "takes") == "take-002"
     motion = bvh.load(tmp_path / record["file"])
     assert motion.num_frames == 90 and motion.frame_time == pytest.approx(1 / 30)
+    at_60 = take_motion(tmp_path, record, 60)  # from the steps at their real times
+    assert at_60.num_frames == 179 and at_60.frame_time == 1 / 60
+    np.testing.assert_allclose(at_60.global_positions()[::2], motion.global_positions(), atol=1e-4)  # cm
+    old = {key: value for key, value in record.items() if key != "steps"}  # a take saved before steps were
+    np.testing.assert_allclose(take_motion(tmp_path, old, 60).global_positions()[::2], motion.global_positions(),
+                               atol=1e-4)
     steps = read_controls_jsonl(tmp_path / record["controls"])
     assert len(steps) == 90 and sum(c.execute for _, c in steps) == 1
     assert steps[5][1].theta[1] == -0.7
@@ -167,7 +173,7 @@ def test_a_take_driven_by_a_device_keeps_its_hand_stream(session, small_built, d
     session.start_recording("replay")
     while session.device.frames:
         session.step(1 / 40)
-    record = session.stop_recording().save(tmp_path, "take-001", small_built.character)
+    record = session.stop_recording().save(tmp_path, "take-001", small_built.character, 30)
     assert record["hands"] == "takes/take-001.hands.jsonl" and record["hand_frames"] == len(frames) == 111
     replayed = read_hand_stream(tmp_path / record["hands"])
     assert len(replayed) == 111
@@ -177,4 +183,4 @@ def test_a_take_driven_by_a_device_keeps_its_hand_stream(session, small_built, d
 def test_a_take_with_no_steps_is_refused(session, small_built, tmp_path):
     session.start_recording("sliders")
     with pytest.raises(ValueError, match="nothing was recorded"):
-        session.stop_recording().save(tmp_path, "take-001", small_built.character)
+        session.stop_recording().save(tmp_path, "take-001", small_built.character, 30)

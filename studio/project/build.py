@@ -41,6 +41,7 @@ class BuiltProject:
     calibration: Calibration
     pose_examples: np.ndarray  # (N, D) feature vectors of the example poses
     round_trip_mm: dict[str, float]
+    capture_fps: float  # the frame rate of the project's motions (their median), a take's default
 
     def action(self, name: str) -> ActionModel:
         return next(a for a in self.actions if a.name == name)
@@ -140,10 +141,12 @@ def build_project(project, progress: Callable[[float, str], None] | None = None)
     character = project_character(project)
     if character is None:
         raise ModelError("the project has no skeleton and no motions")
+    frame_times = []
     for clip in project.motions:
         motion = motions(clip.id)
         if not motion.skeleton.same_layout(character.skeleton):
             raise ModelError(f"motion {clip.id!r}: its skeleton differs from the character's")
+        frame_times.append(motion.frame_time)
 
     pose_samples = []
     for example in project.pose_model.examples:
@@ -197,7 +200,12 @@ def build_project(project, progress: Callable[[float, str], None] | None = None)
     calibration = Calibration.from_dict(perf.calibration)
     report(1.0, "built")
     return BuiltProject(character, features, pose, tuple(actions), selection, settings, input_settings,
-                        calibration, pose_features, round_trip)
+                        calibration, pose_features, round_trip, capture_fps(frame_times))
+
+
+def capture_fps(frame_times: list[float]) -> float:
+    """The frames per second of the median frame time, to 0.01 (a BVH's 0.0333333 is 30), 30 without any."""
+    return round(1.0 / float(np.median(frame_times)), 2) if frame_times else 30.0
 
 
 def _ground(p: np.ndarray) -> np.ndarray:

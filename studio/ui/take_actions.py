@@ -2,18 +2,19 @@
 a take's controls, export a take's BVH. The recording itself is `studio.runtime.recorder`."""
 from __future__ import annotations
 
-import shutil
 from collections.abc import Callable
 from pathlib import Path
 
-from PySide6.QtWidgets import QFileDialog, QWidget
+from PySide6.QtWidgets import QWidget
 
+from studio.motion import bvh
 from studio.project import commands
 from studio.runtime.controls import read_controls_jsonl
-from studio.runtime.recorder import TAKES, next_take_stem
+from studio.runtime.recorder import TAKES, next_take_stem, take_motion
 from studio.runtime.session import PerformanceSession
 
 from .context import ProjectContext
+from .export_dialog import ExportDialog
 from .take_panel import TakePanel
 
 
@@ -28,7 +29,7 @@ class TakeActions:
         self.replaying = False
         panel.record_toggled.connect(self._on_record_toggled)
         panel.replay_requested.connect(self.replay)
-        panel.export_requested.connect(self._on_export_requested)
+        panel.export_requested.connect(self.open_export)
 
     def bind(self, session: PerformanceSession | None, built=None) -> None:
         """Perform takes with `session`, saved on the character of `built` (the models it performs)."""
@@ -61,7 +62,8 @@ class TakeActions:
             self.say("Nothing was recorded.")
             return None
         project = self.context.project
-        record = recorder.save(project.folder, next_take_stem(project.folder / TAKES), self.built.character)
+        record = recorder.save(project.folder, next_take_stem(project.folder / TAKES), self.built.character,
+                               self.built.capture_fps)
         self.context.push(commands.add_take(project, record))
         self.say(f"Saved {record['file']} ({record['frames']} frames).")
         return record
@@ -97,20 +99,29 @@ class TakeActions:
             self.replaying = False
             self.say("Replay finished.")
 
-    def export(self, index: int, path: Path) -> None:
-        """Copy a take's BVH to `path`."""
+    def export(self, index: int, path: Path, fps: float) -> None:
+        """Write a take to `path` as BVH at `fps` frames per second of its real time."""
         record = self.context.project.performance.takes[index]
-        shutil.copyfile(self.context.project.path(record["file"]), path)
-        self.say(f"Exported {record['file']} to {path}.")
+        try:
+            motion = take_motion(self.context.project.folder, record, fps)
+            bvh.save(motion, path)
+        except (ValueError, OSError) as error:
+            self.say(f"Could not export {record['file']}: {error}")
+            return
+        self.say(f"Exported {record['file']} to {path} ({motion.num_frames} frames at {fps:g} fps).")
+
+    def open_export(self, index: int) -> ExportDialog:
+        """The export dialog for a take (file, frame rate: the project's capture rate by default)."""
+        record = self.context.project.performance.takes[index]
+        fps = self.built.capture_fps if self.built is not None else record.get("fps", 30.0)
+        dialog = ExportDialog(Path(record["file"]).name, fps, self.parent)
+        dialog.accepted.connect(lambda: self.export(index, dialog.path, dialog.fps))
+        dialog.finished.connect(dialog.deleteLater)
+        dialog.open()
+        return dialog
 
     def _on_record_toggled(self, checked: bool) -> None:
         if checked:
             self.start(self.source())
         else:
             self.stop()
-
-    def _on_export_requested(self, index: int) -> None:
-        record = self.context.project.performance.takes[index]
-        path, _ = QFileDialog.getSaveFileName(self.parent, "Export take", Path(record["file"]).name, "BVH (*.bvh)")
-        if path:
-            self.export(index, Path(path))

@@ -8,11 +8,13 @@ import shutil
 import numpy as np
 import pytest
 from PySide6.QtCore import QPointF, Qt
+from PySide6.QtWidgets import QDialogButtonBox
 
 from studio.motion import bvh
 from studio.runtime.controller import ActionState
 from studio.runtime.timing import TickClock
 from studio.ui.context import ProjectContext
+from studio.ui.export_dialog import ExportDialog
 from studio.ui.performance_tab import PerformanceTab
 
 HANDS = "hands/leapjs-playback"
@@ -132,13 +134,24 @@ def test_record_stop_export_and_undo(tab, qtbot, tmp_path):
     assert not tab.take_actions.recording
     project = tab.context.project
     [record] = project.performance.takes
-    assert record["file"] == "takes/take-001.bvh" and record["frames"] == 75
+    # 75 ticks of 20 ms: 1.48 s from the first pose to the last, saved at the capture rate (30 fps)
+    assert record["file"] == "takes/take-001.bvh" and record["duration_s"] == pytest.approx(1.48)
+    assert record["fps"] == 30 and record["frames"] == 45
+    saved = bvh.load(project.path(record["file"]))
+    assert saved.num_frames == 45 and saved.frame_time == pytest.approx(1 / 30, abs=1e-9)
     assert tab.takes.takes.count() == 1
+    tab.takes.takes.setCurrentRow(0)
+    qtbot.mouseClick(tab.takes.export, Qt.MouseButton.LeftButton)  # the export dialog opens
+    dialog = tab.findChild(ExportDialog)
+    assert dialog.isVisible() and dialog.fps == 30  # the project's capture rate by default
     exported = tmp_path / "exported.bvh"
-    tab.take_actions.export(0, exported)
+    dialog.file.setText(str(exported))
+    dialog.rate.setValue(60)
+    qtbot.mouseClick(dialog.buttons.button(QDialogButtonBox.StandardButton.Ok), Qt.MouseButton.LeftButton)
     motion = bvh.load(exported)
-    assert motion.num_frames == 75 and motion.frame_time == pytest.approx(1 / 50)
+    assert motion.frame_time == pytest.approx(1 / 60, abs=1e-9) and motion.num_frames == 90  # 1.48 s at 60 fps
     assert motion.skeleton.names == tab.context.built.character.skeleton.names
+    assert "90 frames at 60 fps" in tab.takes.message.text()
     tab.take_actions.replay(0)
     out = run(5)
     assert tab.session.playback is not None and tab.session.controls.theta[1] == pytest.approx(-0.6)

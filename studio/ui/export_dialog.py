@@ -1,0 +1,65 @@
+"""Export a take: where to, and at what frame rate (one row per option, so more can join)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from PySide6.QtWidgets import (
+    QDialog,
+    QDialogButtonBox,
+    QDoubleSpinBox,
+    QFileDialog,
+    QFormLayout,
+    QHBoxLayout,
+    QLineEdit,
+    QPushButton,
+    QWidget,
+)
+
+
+class ExportDialog(QDialog):
+    """`path` and `fps` once accepted; OK is enabled while a file name is given."""
+
+    def __init__(self, name: str, fps: float, parent=None):
+        super().__init__(parent)
+        self.setWindowTitle(f"Export {name}")
+        self.file = QLineEdit(str(Path.home() / Path(name).name))
+        browse = QPushButton("Browse…")
+        browse.clicked.connect(self._browse)
+        row = QHBoxLayout()
+        row.setContentsMargins(0, 0, 0, 0)
+        row.addWidget(self.file, 1)
+        row.addWidget(browse)
+        where = QWidget()
+        where.setLayout(row)
+        self.rate = QDoubleSpinBox()
+        self.rate.setRange(1.0, 1000.0)
+        self.rate.setDecimals(2)
+        self.rate.setSuffix(" fps")
+        self.rate.setValue(fps)
+        self.rate.setToolTip("One frame every 1/N s of the performance's real time; the default is the "
+                             "project's capture rate")
+        self.form = QFormLayout(self)
+        self.form.addRow("File", where)
+        self.form.addRow("Frame rate", self.rate)
+        self.buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel)
+        self.buttons.accepted.connect(self.accept)
+        self.buttons.rejected.connect(self.reject)
+        self.form.addRow(self.buttons)
+        self.file.textChanged.connect(self._on_file_changed)
+        self._on_file_changed(self.file.text())
+
+    @property
+    def path(self) -> Path:
+        return Path(self.file.text()).expanduser()
+
+    @property
+    def fps(self) -> float:
+        return self.rate.value()
+
+    def _browse(self) -> None:
+        path, _ = QFileDialog.getSaveFileName(self, "Export take", self.file.text(), "BVH (*.bvh)")
+        if path:
+            self.file.setText(path)
+
+    def _on_file_changed(self, text: str) -> None:
+        self.buttons.button(QDialogButtonBox.StandardButton.Ok).setEnabled(bool(text.strip()))
