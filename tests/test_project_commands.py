@@ -194,3 +194,18 @@ def test_a_take_keeps_its_creation_time_on_redo(project, stack):
     assert len(project.performance.takes) == 1
     stack.redo()
     assert project.performance.takes[-1] == {"file": "takes/new.bvh", "created": created, "notes": ""}
+
+
+def test_the_stack_says_when_a_change_comes_from_a_command(project, stack):
+    """What the window's guard reads: every change made by push, undo, redo or a failed macro is
+    `applying`; a mutator called directly is not."""
+    seen = []
+    project.changed.connect(lambda: seen.append(stack.applying))
+    stack.push(commands.set_no_return(project, "punch", 0.7))
+    stack.undo()
+    stack.redo()
+    with pytest.raises(ProjectError), stack.macro("Two"):
+        stack.push(commands.set_no_return(project, "punch", 0.8))
+        stack.push(commands.set_key_frame(project, "jab_1", 10_000))  # outside the trim: refused
+    project.set_no_return("punch", 0.1)
+    assert seen == [True, True, True, True, True, False] and not stack.applying

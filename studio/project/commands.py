@@ -1,10 +1,10 @@
 """Undoable edits as plain Python: each command's redo/undo call the project's mutators.
 
 One factory per mutator (same name, the project first) builds the command; `UndoStack` runs and
-records them. A drag is previewed live through the mutator and pushed once on release, with ``old``
-set to the value at the press; consecutive pushes with the same ``merge_id`` (the same mark dragged
-again) merge into one step unless the stack is clean there. The Qt UI wraps these commands in a
-QUndoStack; nothing here needs Qt.
+records them. Nothing else writes the document: a drag is previewed as view state and pushed once on
+release; consecutive pushes with the same ``merge_id`` (the same mark dragged again) merge into one
+step unless the stack is clean there. `UndoStack.applying` tells a document's watcher whether a
+change comes from a command. The Qt UI wraps the stack; nothing here needs Qt.
 """
 from __future__ import annotations
 
@@ -112,6 +112,20 @@ class UndoStack:
         self._index = 0
         self._clean_index: int | None = 0
         self._macros: list[list[Command]] = []
+        self._applying = 0
+
+    @property
+    def applying(self) -> bool:
+        """True while this stack runs a command (push, undo, redo, a failed macro's undo)."""
+        return self._applying > 0
+
+    @contextlib.contextmanager
+    def _running(self) -> Iterator[None]:
+        self._applying += 1
+        try:
+            yield
+        finally:
+            self._applying -= 1
 
     @property
     def index(self) -> int:
@@ -151,7 +165,8 @@ class UndoStack:
     def push(self, command: Command) -> None:
         """Run ``command`` and record it (inside `macro`, as part of the macro). If it raises, nothing
         is recorded. Drops the redo history; merges into the last command when their ids match."""
-        command.redo()
+        with self._running():
+            command.redo()
         if self._macros:
             self._macros[-1].append(command)
         else:
@@ -166,7 +181,8 @@ class UndoStack:
             yield
         except BaseException:
             self._macros.pop()
-            Macro(text, children).undo()
+            with self._running():
+                Macro(text, children).undo()
             raise
         self._macros.pop()
         if children:
@@ -181,12 +197,14 @@ class UndoStack:
 
     def undo(self) -> None:
         if self.can_undo():
-            self._commands[self._index - 1].undo()
+            with self._running():
+                self._commands[self._index - 1].undo()
             self._update(lambda: setattr(self, "_index", self._index - 1))
 
     def redo(self) -> None:
         if self.can_redo():
-            self._commands[self._index].redo()
+            with self._running():
+                self._commands[self._index].redo()
             self._update(lambda: setattr(self, "_index", self._index + 1))
 
     def clear(self) -> None:

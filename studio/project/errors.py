@@ -20,3 +20,8 @@ class ProjectError(ValueError):
     def in_file(self, file: str | Path) -> ProjectError:
         """The same error, told about the file it came from."""
         return ProjectError(self.reason, field=self.field, file=file)
+
+
+class UnrecordedEdit(UserWarning):
+    """The document changed outside a command, so undo cannot take it back and the window does not
+    know it is modified: a bug in whatever wrote it (tests turn this warning into an error)."""

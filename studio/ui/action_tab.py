@@ -18,6 +18,7 @@ from .component_preview import (
     component_titles, link_selection,
 )
 from .context import ProjectContext
+from .drag import MarkDrag
 
 NO_RETURN_COLOR = (232, 163, 58)
 CURVE_COLOR = (120, 170, 235)
@@ -114,7 +115,9 @@ class ActionModelTab(QWidget):
     def __init__(self, context: ProjectContext, model_name: str, parent=None):
         super().__init__(parent)
         self.context, self.model_name = context, model_name
-        self._press_no_return: float | None = None
+        self.no_return_drag = MarkDrag(context, lambda: ("no_return", self.model_name),
+                                       lambda: context.project.action_model(self.model_name).no_return,
+                                       lambda new: commands.set_no_return(context.project, self.model_name, new))
 
         self.title = QLabel()
         self.title.setTextFormat(Qt.TextFormat.RichText)
@@ -241,19 +244,14 @@ class ActionModelTab(QWidget):
         self._push(commands.assignment_command(self.context.project, self.model_name, component, dof))
 
     def _on_no_return_dragged(self) -> None:
-        """Live preview through the mutator; the press value is kept for the one command on release."""
-        project = self.context.project
-        if self._press_no_return is None:
-            self._press_no_return = project.action_model(self.model_name).no_return
+        """The shaded region follows the line; the one command comes on release."""
         value = round(float(self.timeline.line.value()), 3)
-        project.set_no_return(self.model_name, value)
+        self.no_return_drag.moved(value)
         self.timeline.region.setRegion((value, 1.0))
 
     def _on_no_return_released(self) -> None:
-        old, self._press_no_return = self._press_no_return, None
-        value = round(float(self.timeline.line.value()), 3)
-        if old is not None and value != old:
-            self._push(commands.set_no_return(self.context.project, self.model_name, value, old=old))
+        if not self.no_return_drag.finished() and self.model is not None:
+            self.timeline.set_no_return(self.context.project.action_model(self.model_name).no_return)
 
 
 class ActionModelsTab(QWidget):

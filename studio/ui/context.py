@@ -2,6 +2,8 @@
 being looked at and the playhead."""
 from __future__ import annotations
 
+import traceback
+import warnings
 from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
 
@@ -16,8 +18,10 @@ from studio.project import Project, ProjectError, load_project, project_from_dic
 from studio.project.autosave import discard_autosave
 from studio.project.build import BuiltProject
 from studio.project.commands import Command
+from studio.project.errors import UnrecordedEdit
 from studio.project.importing import project_character, relocated_paths
 
+from .drag import Previews
 from .undo import QtUndoStack
 
 
@@ -28,7 +32,7 @@ class ProjectContext(QObject):
     built_changed: the models were rebuilt (`built` is the new BuiltProject).
     build_failed(message): the last build failed; `built` keeps the last good models (None when the
     project never built, e.g. a new one).
-    project_changed: the document was edited (any mutator, also previews of a drag).
+    project_changed: the document was edited (by a command: anything else warns `UnrecordedEdit`).
     edit_failed(message): a pushed command was refused; the document is as it was.
     motion_selected(id or None), frame_changed(frame): the motion shown and the playhead.
     message(text): a line for the status bar.
@@ -51,6 +55,8 @@ class ProjectContext(QObject):
         self.project: Project | None = None
         self.built: BuiltProject | None = None
         self.undo = QtUndoStack(self)
+        self.previews = Previews(self)  # what drags show before they are pushed
+        self._relocating = False  # save as rewrites the paths: the same files, no edit
         self.current_motion: str | None = None
         self.frame = 0
         self._character: Character | None = None
@@ -77,6 +83,7 @@ class ProjectContext(QObject):
             self.project.changed.disconnect(self._on_changed)
             self.project.motion_renamed.disconnect(self._on_renamed)
         self._rebuild_timer.stop()
+        self.previews.clear()
         self.undo.clear()  # while the old project is open: its clean change is about it
         self.project, self.built, self._character = project, None, None
         self.current_motion, self.frame = None, 0
@@ -116,9 +123,13 @@ class ProjectContext(QObject):
         return file
 
     def _set_paths(self, skeleton: str | None, paths: dict[str, str]) -> None:
-        self.project.set_skeleton(skeleton)
-        for motion_id, path in paths.items():
-            self.project.set_motion_path(motion_id, path)
+        self._relocating = True
+        try:
+            self.project.set_skeleton(skeleton)
+            for motion_id, path in paths.items():
+                self.project.set_motion_path(motion_id, path)
+        finally:
+            self._relocating = False
 
     def push(self, command: Command) -> bool:
         """Apply an edit and record it for undo. A refused edit (ProjectError) changes nothing, emits
@@ -235,6 +246,8 @@ class ProjectContext(QObject):
             self.built_changed.emit()
 
     def _on_changed(self) -> None:
+        if not (self.undo.stack.applying or self._relocating):
+            warnings.warn(UnrecordedEdit(f"the document changed outside a command, {_writer()}"), stacklevel=2)
         self._character = None
         if self.current_motion is not None and self.current_motion not in {c.id for c in self.project.motions}:
             self.select_motion(None)
@@ -245,6 +258,13 @@ class ProjectContext(QObject):
     def _on_renamed(self, old: str, new: str) -> None:
         if self.current_motion == old:
             self.current_motion = new
+
+
+def _writer() -> str:
+    """Where the code that wrote the document is: the innermost frame outside the signal machinery."""
+    frames = [f for f in traceback.extract_stack()[:-2]
+              if "psygnal" not in f.filename and not f.filename.endswith(("project/project.py", "ui/context.py"))]
+    return f"from {frames[-1].filename}:{frames[-1].lineno} ({frames[-1].name})" if frames else "from unknown code"
 
 
 def _model_inputs(project: Project) -> dict:

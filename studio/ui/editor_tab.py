@@ -45,6 +45,7 @@ class EditorTab(QWidget):
         for signal in (context.project_opened, context.built_changed, context.motion_selected,
                        context.frame_changed, context.project_changed):
             signal.connect(self.refresh)
+        context.previews.changed.connect(self._on_preview)
 
     def refresh(self, *_) -> None:
         character = self.context.character
@@ -70,12 +71,19 @@ class EditorTab(QWidget):
         frame = min(max(self.context.frame, 0), len(positions) - 1)
         self.figure.set_visible(True)
         self.figure.set_pose(positions[frame])
-        clip = self.context.project.motion(motion_id)
-        start = frame if self._is_pose_example(motion_id, frame) else clip.trim[0]
-        yaw = None if clip.orientation == "auto" else float(clip.orientation)
+        clip, previews = self.context.project.motion(motion_id), self.context.previews
+        trim = previews.get(("trim", motion_id), clip.trim)
+        orientation = previews.get(("orientation", motion_id), clip.orientation)
+        start = frame if self._is_pose_example(motion_id, frame) else trim[0]
+        yaw = None if orientation == "auto" else float(orientation)
         local = local_frame(character, motion, start, clip.base_foot, yaw)
         self.view.show_frame(local.origin, local.yaw)
         self.view.follow(positions[frame, character.roles["pelvis"]])
+
+    def _on_preview(self, key) -> None:
+        """A drag of the orientation or the trim (whose start places the local frame) moves the arrow."""
+        if key in (("orientation", self.context.current_motion), ("trim", self.context.current_motion)):
+            self.refresh()
 
     def _is_pose_example(self, motion_id: str, frame: int) -> bool:
         return any(e.motion == motion_id and e.frame == frame for e in self.context.project.pose_model.examples)

@@ -14,7 +14,7 @@ from studio.motion.bvh import BVHError
 from studio.project import ProjectError, commands
 
 from .context import ProjectContext
-from .timeline import MarkDrag
+from .drag import MarkDrag
 
 ID_ROLE = Qt.ItemDataRole.UserRole
 
@@ -42,8 +42,8 @@ class OrientationBox(QWidget):
         row.setContentsMargins(0, 0, 0, 0)
         for widget in (self.auto, self.angle, self.dial):
             row.addWidget(widget)
-        self.drag = MarkDrag(context, self._read, self._preview,
-                             lambda new, old: commands.set_orientation(context.project, self.motion_id, new, old=old))
+        self.drag = MarkDrag(context, lambda: ("orientation", self.motion_id), self._read,
+                             lambda new: commands.set_orientation(context.project, self.motion_id, new))
         self.auto.toggled.connect(self._on_auto_toggled)
         self.angle.valueChanged.connect(self._on_angle)
         self.dial.valueChanged.connect(self._on_dial)
@@ -77,9 +77,6 @@ class OrientationBox(QWidget):
     def _read(self):
         return self.context.project.motion(self.motion_id).orientation
 
-    def _preview(self, value) -> None:
-        self.context.project.set_orientation(self.motion_id, value)
-
     def _on_auto_toggled(self, auto: bool) -> None:
         value = "auto" if auto else float(self.angle.value())
         self.context.push(commands.set_orientation(self.context.project, self.motion_id, value))
@@ -89,7 +86,9 @@ class OrientationBox(QWidget):
 
     def _on_dial(self, value: int) -> None:
         if self.dial.isSliderDown():
-            self.drag.moved(float(value))  # pushed once on release
+            self.drag.moved(float(value))  # the arrow follows; pushed once on release
+            with QSignalBlocker(self.angle):
+                self.angle.setValue(value)
         else:
             self._on_angle(value)  # wheel and keys: one merged step per motion
 

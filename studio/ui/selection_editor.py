@@ -12,9 +12,9 @@ from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QVBoxLayout, QWi
 
 from studio.model.selection import SelectionSpace
 from studio.project import commands
-from studio.project.errors import ProjectError
 
 from .context import ProjectContext
+from .drag import MarkDrag
 
 GOLDEN = (np.sqrt(5.0) - 1.0) / 2.0  # hue step: consecutive models get far-apart hues, none repeats
 POINT_COLOR = (40, 120, 255)
@@ -92,7 +92,7 @@ class _ModelItems:
 class SelectionEditor(QWidget):
     """Drag a model to move it; click it to select it, then drag the square on its circle to set its
     radius, or "Auto radius" to give it back to the nearest-neighbour rule. Each drag is previewed
-    live and pushed as one command on release. `editable=False` shows the same space read-only (performance tab).
+    live (view state: the field follows) and pushed as one command on release. `editable=False` shows the same space read-only (performance tab).
     clicked(x, y) / double_clicked(x, y): the user clicked that point of the space."""
 
     clicked = Signal(float, float)
@@ -104,8 +104,7 @@ class SelectionEditor(QWidget):
         self.items: list[_ModelItems] = []
         self.selected: str | None = None
         self.space: SelectionSpace | None = None
-        self._press = None  # (name, "position" | "radius", value at the press) during a drag
-        self._placing = False
+        self._drag: MarkDrag | None = None
         self._point: tuple[float, float] | None = None
 
         self.plot = pg.PlotWidget(background=(30, 32, 38))
@@ -138,6 +137,8 @@ class SelectionEditor(QWidget):
 
         context.project_opened.connect(self.refresh)
         context.project_changed.connect(self.refresh)
+        if editable:
+            context.previews.changed.connect(self._on_preview)
         if context.project is not None:
             self.refresh()
 
@@ -168,17 +169,15 @@ class SelectionEditor(QWidget):
             self.space = None
             self.info.setText("No action models")
             return
-        positions = np.array([spec.position for spec in specs], dtype=float)
-        radii = [None if spec.radius == "auto" else float(spec.radius) for spec in specs]
+        shown = [(self._shown(s.name, "selection", s.position), self._shown(s.name, "radius", s.radius)) for s in specs]
+        positions = np.array([position for position, _ in shown], dtype=float)
+        radii = [None if radius == "auto" else float(radius) for _, radius in shown]
         self.space = SelectionSpace(positions, radii, project.performance.selection_basis)
         self.image.setImage(field_image(self.space), levels=(0, 255))
         self.image.setRect(QRectF(-1.0, -1.0, 2.0, 2.0))
-        self._placing = True
-        try:
-            for item, spec, position, radius in zip(self.items, specs, positions, self.space.radii):
-                item.place(position, float(radius), spec.radius == "auto", spec.name == self.selected)
-        finally:
-            self._placing = False
+        for item, spec, (_, shown_radius), position, radius in zip(self.items, specs, shown, positions,
+                                                                    self.space.radii):
+            item.place(position, float(radius), shown_radius == "auto", spec.name == self.selected)
         self._show_info()
 
     # --- internals -----------------------------------------------------------------------------
@@ -192,6 +191,10 @@ class SelectionEditor(QWidget):
         item.centre.sigClicked.connect(lambda _, n=name: self._select(n))
         return item
 
+    def _shown(self, name: str, what: str, value):
+        """The value a drag previews for model ``name`` (``what``: "selection" or "radius"), else ``value``."""
+        return self.context.previews.get((what, name), value)
+
     def _item(self, name: str) -> _ModelItems:
         return next(i for i in self.items if i.name == name)
 
@@ -204,45 +207,47 @@ class SelectionEditor(QWidget):
             return
         spec = self.context.project.action_model(self.selected)
         k = [s.name for s in self.context.project.action_models].index(self.selected)
-        radius = self.space.radii[k]
-        kind = "auto" if spec.radius == "auto" else "set"
-        self.info.setText(f"{spec.name}: s = ({spec.position[0]:+.2f}, {spec.position[1]:+.2f}), "
-                          f"r = {radius:.2f} ({kind}) · basis {self.space.basis}")
+        x, y = self.space.positions[k]
+        automatic = self._shown(spec.name, "radius", spec.radius) == "auto"
+        self.info.setText(f"{spec.name}: s = ({x:+.2f}, {y:+.2f}), r = {self.space.radii[k]:.2f} "
+                          f"({'auto' if automatic else 'set'}) · basis {self.space.basis}")
         self.auto_button.setEnabled(spec.radius != "auto")
 
     def _on_moved(self, name: str, what: str) -> None:
-        """A marker moved: during a user drag, preview through the project mutator."""
-        if self._placing:
+        """A marker moved: while the user drags it, preview the new position or radius."""
+        item = self._item(name)
+        marker = item.centre if what == "position" else item.handle
+        if not marker.moving:  # placed by `refresh`, not dragged
             return
-        project, item = self.context.project, self._item(name)
-        spec = project.action_model(name)
-        if self._press is None:
-            self._press = (name, what, spec.position if what == "position" else spec.radius)
+        if self._drag is None:
+            self._drag = self._mark_drag(name, what)
             self.selected = name
-        centre = np.array([item.centre.pos().x(), item.centre.pos().y()])
-        try:
-            if what == "position":
-                x, y = np.round(np.clip(centre, -1.0, 1.0), 3)
-                project.set_selection_position(name, float(x), float(y))
-            else:
-                handle = np.array([item.handle.pos().x(), item.handle.pos().y()])
-                radius = round(float(np.clip(np.linalg.norm(handle - np.array(spec.position)), MIN_RADIUS,
-                                             MAX_RADIUS)), 3)
-                project.set_selection_radius(name, radius)
-        except ProjectError as error:
-            self.info.setText(f"Refused: {error}")
+        point = np.array([marker.pos().x(), marker.pos().y()])
+        if what == "position":
+            x, y = np.round(np.clip(point, -1.0, 1.0), 3)
+            self._drag.moved((float(x), float(y)))
+        else:
+            centre = self._shown(name, "selection", self.context.project.action_model(name).position)
+            radius = np.clip(np.linalg.norm(point - np.array(centre)), MIN_RADIUS, MAX_RADIUS)
+            self._drag.moved(round(float(radius), 3))
+
+    def _mark_drag(self, name: str, what: str) -> MarkDrag:
+        project = self.context.project
+        if what == "position":
+            return MarkDrag(self.context, lambda: ("selection", name), lambda: project.action_model(name).position,
+                            lambda new: commands.set_selection_position(project, name, *new))
+        return MarkDrag(self.context, lambda: ("radius", name), lambda: project.action_model(name).radius,
+                        lambda new: commands.set_selection_radius(project, name, new))
 
     def _on_released(self) -> None:
-        if self._press is None:
-            return
-        (name, what, old), self._press = self._press, None
-        project = self.context.project
-        spec = project.action_model(name)
-        if what == "position" and spec.position != old:
-            self.context.push(commands.set_selection_position(project, name, *spec.position, old=old))
-        elif what == "radius" and spec.radius != old:
-            self.context.push(commands.set_selection_radius(project, name, spec.radius, old=old))
+        drag, self._drag = self._drag, None
+        if drag is not None:
+            drag.finished()
         self.refresh()
+
+    def _on_preview(self, key) -> None:
+        if key[0] in ("selection", "radius"):
+            self.refresh()
 
     def _on_auto_radius(self) -> None:
         if self.selected is not None:

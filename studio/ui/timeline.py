@@ -1,10 +1,8 @@
 """The timeline of the selected motion: body speed over frames, the playhead, the key-pose mark, the
-trim range and the pose examples; play/pause and scrub. Every mark drag is previewed live through
-the project's mutator and pushed as one undoable command on release."""
+trim range and the pose examples; play/pause and scrub. A mark drag is previewed (view state, the
+key-pose drag also moves the playhead, so the viewport shows that pose) and pushed as one undoable
+command on release."""
 from __future__ import annotations
-
-from collections.abc import Callable
-from typing import Any
 
 import numpy as np
 import pyqtgraph as pg
@@ -12,38 +10,20 @@ from PySide6.QtCore import QElapsedTimer, QSignalBlocker, Qt, QTimer
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSpinBox, QStyle, QVBoxLayout, QWidget
 
 from studio.motion.bvh import BVHError
-from studio.project import ProjectError, commands
+from studio.project import commands
 
 from .context import ProjectContext
+from .drag import MarkDrag
 
 PLAYHEAD_PEN = pg.mkPen((255, 200, 60), width=2)
 KEY_PEN = pg.mkPen((235, 70, 70), width=3)
 TRIM_BRUSH = pg.mkBrush(90, 150, 230, 45)
 TRIM_PEN = pg.mkPen((90, 150, 230), width=2)
-_UNSET = object()
 
 
-class MarkDrag:
-    """One draggable mark: `moved(value)` previews through ``preview`` (the first move remembers the
-    value at the press), `finished()` pushes ``command(new, old)`` once if the value changed."""
-
-    def __init__(self, context: ProjectContext, read: Callable[[], Any], preview: Callable[[Any], None],
-                 command: Callable[[Any, Any], commands.Command]):
-        self.context, self.read, self.preview, self.command = context, read, preview, command
-        self.old = _UNSET
-
-    def moved(self, value: Any) -> None:
-        if self.old is _UNSET:
-            self.old = self.read()
-        try:
-            self.preview(value)
-        except ProjectError as error:
-            self.context.edit_failed.emit(str(error))
-
-    def finished(self) -> None:
-        old, self.old = self.old, _UNSET
-        if old is not _UNSET and self.read() != old:
-            self.context.push(self.command(self.read(), old))
+def held(region: pg.LinearRegionItem) -> bool:
+    """True while the user drags the region or one of its edges (not when code moves it)."""
+    return region.moving or any(line.moving for line in region.lines)
 
 
 class TimelineView(QWidget):
@@ -87,14 +67,13 @@ class TimelineView(QWidget):
         layout.addLayout(row)
         layout.addWidget(self.plot, 1)
 
-        self.key_drag = MarkDrag(context, self._key_frame, self._preview_key,
-                                 lambda new, old: commands.set_key_frame(context.project, self.motion_id, new, old=old))
-        self.trim_drag = MarkDrag(context, self._trim, self._preview_trim,
-                                  lambda new, old: commands.set_trim(context.project, self.motion_id, *new, old=old))
-        self.key.sigPositionChanged.connect(lambda line: self._moved(self.key_drag, self._snap(line.value())))
+        self.key_drag = MarkDrag(context, lambda: ("key_frame", self.motion_id), lambda: self._clip().key_frame,
+                                 lambda new: commands.set_key_frame(context.project, self.motion_id, new))
+        self.trim_drag = MarkDrag(context, lambda: ("trim", self.motion_id), lambda: self._clip().trim,
+                                  lambda new: commands.set_trim(context.project, self.motion_id, *new))
+        self.key.sigDragged.connect(self._on_key_dragged)
         self.key.sigPositionChangeFinished.connect(lambda line: self._finished(self.key_drag))
-        self.trim.sigRegionChanged.connect(lambda region: self._moved(self.trim_drag,
-                                                                      self._snap_trim(region.getRegion())))
+        self.trim.sigRegionChanged.connect(self._on_trim_changed)
         self.trim.sigRegionChangeFinished.connect(lambda region: self._finished(self.trim_drag))
         self.playhead.sigPositionChanged.connect(lambda line: context.set_frame(self._clamp_frame(line.value())))
         self.plot.scene().sigMouseClicked.connect(self._on_clicked)
@@ -109,6 +88,7 @@ class TimelineView(QWidget):
         context.motion_selected.connect(self._on_motion_selected)
         context.frame_changed.connect(self._on_frame_changed)
         context.project_changed.connect(self._refresh_marks)
+        context.previews.changed.connect(self._on_preview)
         context.project_opened.connect(lambda: self._on_motion_selected(None))
         self._on_motion_selected(None)
 
@@ -165,8 +145,9 @@ class TimelineView(QWidget):
         self.curve.setData(np.arange(1, frames), speed)
         for item in (self.trim, self.playhead):
             item.setVisible(True)
-        self.playhead.setBounds((0, frames - 1))
-        self.trim.setBounds((0, frames))
+        with QSignalBlocker(self.playhead), QSignalBlocker(self.trim):  # new bounds are no drag
+            self.playhead.setBounds((0, frames - 1))
+            self.trim.setBounds((0, frames))
         with QSignalBlocker(self.frame_box):
             self.frame_box.setRange(0, frames - 1)
         self.plot.setXRange(0, frames, padding=0.02)
@@ -177,13 +158,13 @@ class TimelineView(QWidget):
     def _refresh_marks(self) -> None:
         if self.motion_id is None or not self.plot.isEnabled():
             return
-        clip = self.context.project.motion(self.motion_id)
+        trim, key = self._trim(), self._key_frame()
         with QSignalBlocker(self.trim), QSignalBlocker(self.key):
-            self.trim.setRegion(clip.trim)
-            self.key.setVisible(clip.key_frame is not None)
-            if clip.key_frame is not None:
-                self.key.setBounds((clip.trim[0], clip.trim[1] - 1))
-                self.key.setValue(clip.key_frame)
+            self.trim.setRegion(trim)
+            self.key.setVisible(key is not None)
+            if key is not None:
+                self.key.setBounds((trim[0], trim[1] - 1))
+                self.key.setValue(key)
         frames = [e.frame for e in self.context.project.pose_model.examples if e.motion == self.motion_id]
         top = self.plot.getViewBox().viewRange()[1][1]
         self.poses.setData(frames, [0.93 * top] * len(frames))
@@ -199,11 +180,16 @@ class TimelineView(QWidget):
 
     # --- widgets -> model -----------------------------------------------------------------------
 
+    def _clip(self):
+        return self.context.project.motion(self.motion_id)
+
     def _key_frame(self) -> int | None:
-        return self.context.project.motion(self.motion_id).key_frame
+        """The key frame shown: a drag's preview, else the document's."""
+        return self.context.previews.get(("key_frame", self.motion_id), self._clip().key_frame)
 
     def _trim(self) -> tuple[int, int]:
-        return self.context.project.motion(self.motion_id).trim
+        """The trim shown: a drag's preview, else the document's."""
+        return self.context.previews.get(("trim", self.motion_id), self._clip().trim)
 
     def _snap(self, x: float) -> int:
         start, stop = self._trim()
@@ -221,19 +207,23 @@ class TimelineView(QWidget):
         stop = max(min(int(round(region[1])), frames), max(marks, default=start) + 1, start + 1)
         return start, stop
 
-    def _moved(self, drag: MarkDrag, value) -> None:
-        drag.moved(value)
-        self._refresh_marks()  # the mark snaps to the frame the project took
+    def _on_key_dragged(self, line) -> None:
+        """The user drags the key pose: preview it, and show that pose at the playhead."""
+        frame = self._snap(line.value())
+        self.key_drag.moved(frame)
+        self.context.set_frame(frame)
 
-    def _finished(self, drag: MarkDrag) -> None:
+    def _on_trim_changed(self, region) -> None:
+        if held(region):
+            self.trim_drag.moved(self._snap_trim(region.getRegion()))
+
+    def _on_preview(self, key) -> None:
+        if key in (("key_frame", self.motion_id), ("trim", self.motion_id)):
+            self._refresh_marks()  # the mark snaps to whole frames
+
+    def _finished(self, drag) -> None:
         drag.finished()
         self._refresh_marks()
-
-    def _preview_key(self, frame: int) -> None:
-        self.context.project.set_key_frame(self.motion_id, frame)
-
-    def _preview_trim(self, trim: tuple[int, int]) -> None:
-        self.context.project.set_trim(self.motion_id, *trim)
 
     def _on_clicked(self, event) -> None:
         if self.motion_id is None or event.button() != Qt.MouseButton.LeftButton:

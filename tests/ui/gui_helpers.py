@@ -39,9 +39,9 @@ def _send(target, kind, point, button, buttons) -> None:
     QApplication.sendEvent(target, event)
 
 
-def drag(qtbot, plot, start, end, steps: int = 8) -> None:
+def drag(qtbot, plot, start, end, steps: int = 8, during=None) -> None:
     """Press the left button at data point `start`, move in steps (slower than pyqtgraph's mouse
-    rate limit) to `end`, release there."""
+    rate limit) to `end`, release there; `during()`, when given, runs after each move."""
     target = plot.viewport()
     a, b = pixel(plot, *start), pixel(plot, *end)
     left, none = Qt.MouseButton.LeftButton, Qt.MouseButton.NoButton
@@ -50,6 +50,9 @@ def drag(qtbot, plot, start, end, steps: int = 8) -> None:
     for i in range(1, steps + 1):
         qtbot.wait(15)
         _send(target, QEvent.Type.MouseMove, a + (b - a) * (i / steps), none, left)
+        if during is not None:
+            qtbot.wait(15)  # pyqtgraph delivers the move on its next mouse tick
+            during()
     qtbot.wait(15)
     _send(target, QEvent.Type.MouseButtonRelease, b, left, none)
 

@@ -57,10 +57,11 @@ def test_dragging_no_return_is_one_command_and_undo_restores(qtbot, context):
     qtbot.waitExposed(tab)
     project, stack = context.project, context.undo.stack
     strip = tab.timeline
-    values = []
+    values, shown = [], []
     project.no_return_changed.connect(lambda name, value: values.append(value))
-    drag(qtbot, strip, (0.6, 1.5), (0.8, 1.5))
-    assert len(values) > 2  # previewed live through the mutator while dragging
+    drag(qtbot, strip, (0.6, 1.5), (0.8, 1.5), during=lambda: shown.append(strip.region.getRegion()[0]))
+    assert len(set(shown)) > 2 and shown == sorted(shown)  # the shaded region follows the line live ...
+    assert len(values) == 1  # ... and the document changes once, on release
     assert project.action_model("jab").no_return == pytest.approx(0.8, abs=0.01)
     assert len(stack) == 1 and stack.command(0).text == "Set time of no return of jab"
     assert strip.region.getRegion()[0] == pytest.approx(project.action_model("jab").no_return)

@@ -8,6 +8,7 @@ from gui_helpers import drag
 from PySide6.QtWidgets import QHBoxLayout, QWidget
 from window_helpers import folder  # noqa: F401
 
+from studio.project import commands
 from studio.ui.context import ProjectContext
 from studio.ui.editor_tab import EditorTab
 from studio.ui.motion_panel import MotionPanel
@@ -60,36 +61,44 @@ def _mid_y(timeline) -> float:
 
 def test_dragging_the_key_pose_mark_previews_then_pushes_one_step(qtbot, jab):
     timeline, project, undo = jab.editor.timeline, jab.context.project, jab.context.undo.stack
-    seen = []
+    seen, shown = [], []
     project.key_frame_changed.connect(lambda motion, frame: seen.append(frame))
-    drag(qtbot, timeline.plot, (71, _mid_y(timeline)), (80, _mid_y(timeline)))
+
+    def during():
+        shown.append((timeline.key.value(), jab.context.frame))
+        np.testing.assert_allclose(jab.figure.positions, jab.context.positions("jab1")[jab.context.frame])
+
+    drag(qtbot, timeline.plot, (71, _mid_y(timeline)), (80, _mid_y(timeline)), during=during)
     landed = project.motion("jab1").key_frame
     assert abs(landed - 80) <= 1  # the mouse moves in pixels, about a third of a frame each
-    assert len(seen) > 2 and seen[-1] == landed  # previewed live, frame by frame
+    moved = [(key, frame) for key, frame in shown if key != 71]  # pyqtgraph starts a drag after a few pixels
+    assert len(set(moved)) > 2 and all(key == frame == int(key) for key, frame in moved)  # whole frames, the
+    assert seen == [landed]  # viewport at the dragged pose; the document changed once, on release
     assert len(undo) == 1 and undo.undo_text() == "Set key frame of jab1"
-    assert timeline.key.value() == landed and not jab.context.undo.is_clean()  # snapped to the frame
+    assert timeline.key.value() == landed and not jab.context.undo.is_clean()
     jab.undo()
     assert project.motion("jab1").key_frame == 71 and timeline.key.value() == 71
     jab.redo()
     assert project.motion("jab1").key_frame == landed
 
 
-def test_the_key_pose_mark_stays_inside_the_trim(jab):
+def test_the_key_pose_mark_stays_inside_the_trim(qtbot, jab):
     timeline, project = jab.editor.timeline, jab.context.project
-    timeline.key.setValue(120.4)  # what a drag past the trim's end does to the line
-    timeline.key.sigPositionChangeFinished.emit(timeline.key)
+    drag(qtbot, timeline.plot, (71, _mid_y(timeline)), (120, _mid_y(timeline)))  # past the trim's end (94)
     assert project.motion("jab1").key_frame == 93 and len(jab.context.undo.stack) == 1
 
 
 def test_dragging_the_trim_keeps_the_key_pose_inside(qtbot, jab):
     timeline, project = jab.editor.timeline, jab.context.project
-    drag(qtbot, timeline.plot, (52, _mid_y(timeline)), (30, _mid_y(timeline)))  # the start edge
+    origins = []
+    drag(qtbot, timeline.plot, (52, _mid_y(timeline)), (30, _mid_y(timeline)),  # the start edge
+         during=lambda: origins.append(tuple(jab.viewport.frame_marker.pos[2])))
     start, stop = project.motion("jab1").trim
     assert abs(start - 30) <= 1 and stop == 94 and len(jab.context.undo.stack) == 1
-    timeline.trim.setRegion((80, 90))  # a drag that would leave the key pose (71) outside
-    timeline.trim.sigRegionChangeFinished.emit(timeline.trim)
-    assert project.motion("jab1").trim == (71, 90)
-    jab.undo()
+    assert len(set(origins)) > 1  # the local frame, placed at the trim start, followed the drag
+    drag(qtbot, timeline.plot, (start, _mid_y(timeline)), (85, _mid_y(timeline)))  # past the key pose (71)
+    assert project.motion("jab1").trim == (71, 94)
+    assert len(jab.context.undo.stack) == 1  # the same mark dragged again: one step
     jab.undo()
     assert project.motion("jab1").trim == (52, 94)
 
@@ -118,12 +127,14 @@ def test_a_manual_orientation_turns_the_arrow_and_undoes_in_one_step(jab):
     assert np.degrees(auto_yaw) == pytest.approx(box.angle.value(), abs=0.5)
     box.auto.click()
     assert project.motion("walk1").orientation == box.angle.value() and box.dial.isEnabled()
+    manual = project.motion("walk1").orientation
     box.dial.setSliderDown(True)
     for value in (30, 60, 90):
         box.dial.setValue(value)
-        assert project.motion("walk1").orientation == value  # previewed
-    assert np.degrees(_arrow_yaw(view)) == pytest.approx(90)
+        assert np.degrees(_arrow_yaw(view)) == pytest.approx(value) and box.angle.value() == value  # previewed
+        assert project.motion("walk1").orientation == manual  # not written while dragging
     box.dial.setSliderDown(False)  # release
+    assert project.motion("walk1").orientation == 90
     stack = jab.context.undo.stack
     assert len(stack) == 1 and stack.undo_text() == "Set orientation of walk1"  # merged with the toggle
     jab.undo()
@@ -180,7 +191,7 @@ def test_an_unreadable_motion_file_is_named_and_nothing_breaks(jab, tmp_path):
     jab.context.message.connect(messages.append)
     bad = tmp_path / "cut.bvh"
     bad.write_text(jab.context.project.motion_path("walk0").read_text()[:3000])  # cut inside the header
-    jab.context.project.set_motion_path("walk0", bad.name)
+    jab.context.push(commands.set_motion_path(jab.context.project, "walk0", bad.name))
     jab.context.select_motion("walk0")
     assert not jab.editor.timeline.plot.isEnabled() and not jab.figure.joints.visible()
     assert messages and messages[-1].startswith(f"{bad}, line ")

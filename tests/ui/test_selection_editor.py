@@ -42,12 +42,13 @@ def test_field_is_eq9_of_the_built_selection_space(editor, context):
 def test_dragging_a_model_moves_it_once_and_undo_restores(qtbot, editor, context):
     project, stack = context.project, context.undo.stack
     before = editor.image.image.copy()
-    moves = []
+    moves, fields = [], []
     project.selection_moved.connect(lambda name, position: moves.append(position))
-    drag(qtbot, editor.plot, (-0.5, 0.0), (-0.2, -0.6))
+    drag(qtbot, editor.plot, (-0.5, 0.0), (-0.2, -0.6), during=lambda: fields.append(editor.image.image.copy()))
     x, y = project.action_model("jab").position
     assert (x, y) == pytest.approx((-0.2, -0.6), abs=0.02)
-    assert len(moves) > 2 and len(stack) == 1 and stack.command(0).text == "Move jab"
+    assert len(moves) == 1 and len(stack) == 1 and stack.command(0).text == "Move jab"  # written once, on release
+    assert sum(not np.array_equal(a, b) for a, b in zip(fields, fields[1:])) > 2  # the field followed the drag
     after = editor.image.image
     changed = np.abs(after.astype(int) - before).sum(-1) > 30
     assert changed.mean() > 0.05  # the field follows the model (a fifth of the space changed winner/brightness)
