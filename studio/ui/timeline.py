@@ -88,7 +88,6 @@ class TimelineView(QWidget):
         context.motion_selected.connect(self._on_motion_selected)
         context.frame_changed.connect(self._on_frame_changed)
         context.project_changed.connect(self._refresh_marks)
-        context.previews.changed.connect(self._on_preview)
         context.project_opened.connect(lambda: self._on_motion_selected(None))
         self._on_motion_selected(None)
 
@@ -211,15 +210,13 @@ class TimelineView(QWidget):
         """The user drags the key pose: preview it, and show that pose at the playhead."""
         frame = self._snap(line.value())
         self.key_drag.moved(frame)
+        self._refresh_marks()  # the mark snaps to whole frames
         self.context.set_frame(frame)
 
     def _on_trim_changed(self, region) -> None:
         if held(region):
             self.trim_drag.moved(self._snap_trim(region.getRegion()))
-
-    def _on_preview(self, key) -> None:
-        if key in (("key_frame", self.motion_id), ("trim", self.motion_id)):
-            self._refresh_marks()  # the mark snaps to whole frames
+            self._refresh_marks()
 
     def _finished(self, drag) -> None:
         drag.finished()

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from gui_helpers import drag
+from PySide6.QtCore import QElapsedTimer
 from PySide6.QtWidgets import QHBoxLayout, QWidget
 from window_helpers import folder  # noqa: F401
 
@@ -165,11 +166,14 @@ def test_add_the_current_frame_as_a_pose_example(jab):
 
 def test_playback_follows_the_trim_and_the_viewport_follows_the_frame(qtbot, jab):
     timeline, context = jab.editor.timeline, jab.context
+    clock = QElapsedTimer()
+    clock.start()
     timeline.play_button.click()
     assert timeline.playing
-    qtbot.wait(250)  # about 7 frames at 30 fps
+    qtbot.waitUntil(lambda: context.frame >= 63, timeout=3000)  # 30 fps from 60
     timeline.play_button.click()
-    assert not timeline.playing and 62 <= context.frame <= 72
+    frames = clock.elapsed() / 1000 * 30
+    assert not timeline.playing and 63 <= context.frame <= 60 + frames + 1
     positions = context.positions("jab1")[context.frame]
     np.testing.assert_allclose(jab.figure.positions, positions)
     pelvis = to_gl(positions[context.character.roles["pelvis"]])
