@@ -242,14 +242,6 @@ def _head_branch(tree: _Tree, starts: list[int], names: list[str]) -> int:
     return named[0] if len(named) == 1 else min(starts, key=tree.branch)
 
 
-def _rest_positions(skeleton: Skeleton) -> np.ndarray:
-    """(1, J, 3) joint positions with every rotation zero."""
-    positions = np.zeros((skeleton.num_joints, 3))
-    for j, p in enumerate(skeleton.parents):
-        positions[j] = skeleton.offsets[j] + (positions[p] if p >= 0 else 0.0)
-    return positions[None]
-
-
 def _detect(skeleton: Skeleton, positions: np.ndarray) -> tuple[dict[str, int], list[str]]:
     """Role -> joint for every role found, and notes on why some were not."""
     tree = _Tree(skeleton)
@@ -308,7 +300,7 @@ def detect_roles(skeleton: Skeleton, overrides: dict[str, str] | None = None,
                used only where names leave left/right open; default the rest pose (all rotations zero).
     Raises RoleError naming every required role not found, or an unknown role / joint in overrides.
     """
-    positions = _rest_positions(skeleton) if positions is None else np.asarray(positions, dtype=float)
+    positions = skeleton.rest_positions()[None] if positions is None else np.asarray(positions, dtype=float)
     if positions.ndim == 2:
         positions = positions[None]
     index, notes = _detect(skeleton, positions)

@@ -50,3 +50,10 @@ def matrix_to_euler(matrices: np.ndarray, orders: Sequence[str]) -> np.ndarray:
         angles = Rotation.from_matrix(mats.reshape(-1, 3, 3)).as_euler(order, degrees=True)
         out[..., idx, :] = angles.reshape(mats.shape[:-2] + (3,))
     return out
+
+
+def rotation_share(matrices: np.ndarray, share: float) -> np.ndarray:
+    """(..., 3, 3) rotations -> R^share: the same axis, `share` of the angle (scipy's rotation vector)."""
+    matrices = np.asarray(matrices, dtype=np.float64)
+    rotvec = Rotation.from_matrix(matrices.reshape(-1, 3, 3)).as_rotvec() * share
+    return Rotation.from_rotvec(rotvec).as_matrix().reshape(matrices.shape)

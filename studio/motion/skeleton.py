@@ -52,6 +52,13 @@ class Skeleton:
         lengths[self.parents < 0] = 0.0
         return lengths
 
+    def rest_positions(self) -> np.ndarray:
+        """(J, 3) joint positions with every rotation zero (offsets summed down the tree), file units."""
+        positions = np.zeros((self.num_joints, 3))
+        for j, p in enumerate(self.parents):
+            positions[j] = self.offsets[j] + (positions[p] if p >= 0 else 0.0)
+        return positions
+
     def same_layout(self, other: "Skeleton") -> bool:
         return (
             self.names == other.names

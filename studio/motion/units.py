@@ -39,7 +39,7 @@ class Scale:
     height_m: float
 
 
-def _segment(skeleton: Skeleton, top: int, bottom: int) -> float:
+def segment_length(skeleton: Skeleton, top: int, bottom: int) -> float:
     """Rest-pose distance from joint `top` down to its descendant `bottom` (sum of the offsets between)."""
     vector = np.zeros(3)
     j = bottom
@@ -51,11 +51,16 @@ def _segment(skeleton: Skeleton, top: int, bottom: int) -> float:
     return float(np.linalg.norm(vector))
 
 
-def stature_units(skeleton: Skeleton, roles: JointRoles) -> float:
-    """Estimated stature in file units: mean over both legs of (thigh + shin) / (0.245 + 0.246)."""
+def leg_length(skeleton: Skeleton, roles: JointRoles) -> float:
+    """Mean over both legs of thigh + shin (hip -> knee -> ankle), file units."""
     legs = [roles.leg(side) for side in "lr"]
-    lengths = [_segment(skeleton, hip, knee) + _segment(skeleton, knee, ankle) for hip, knee, ankle, _ in legs]
-    return float(np.mean(lengths)) / (THIGH_SHARE + SHIN_SHARE)
+    lengths = [segment_length(skeleton, hip, knee) + segment_length(skeleton, knee, ankle) for hip, knee, ankle, _ in legs]
+    return float(np.mean(lengths))
+
+
+def stature_units(skeleton: Skeleton, roles: JointRoles) -> float:
+    """Estimated stature in file units: the leg length / (0.245 + 0.246)."""
+    return leg_length(skeleton, roles) / (THIGH_SHARE + SHIN_SHARE)
 
 
 def estimate_scale(skeleton: Skeleton, roles: JointRoles, override: str | float | None = None) -> Scale:
