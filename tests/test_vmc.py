@@ -7,8 +7,6 @@ and compares it with studio's pose of the joint with that role.
 from __future__ import annotations
 
 import json
-import socket
-import threading
 import time
 from pathlib import Path
 
@@ -22,92 +20,14 @@ from studio.runtime.controls import read_controls_jsonl
 from studio.runtime.performer import perform_controls
 from studio.runtime.vmc import VmcSender, parse_address, play, rig_for
 
-osc_bundle = pytest.importorskip("pythonosc.osc_bundle")
+from vmc_receiver import ROLE_OF, Receiver, messages, rebuild, studio_joint
 
 DEMO = Path(__file__).resolve().parents[1] / "projects" / "demo"
-# Unity's HumanBodyBones hierarchy (the bones studio can map), each bone's parent candidates, nearest first
-UNITY_PARENTS = {
-    "Spine": ["Hips"], "Chest": ["Spine", "Hips"], "UpperChest": ["Chest", "Spine", "Hips"],
-    "Neck": ["UpperChest", "Chest", "Spine", "Hips"], "Head": ["Neck", "UpperChest", "Chest", "Spine", "Hips"],
-    **{f"{s}Shoulder": ["UpperChest", "Chest", "Spine"] for s in ("Left", "Right")},
-    **{f"{s}UpperArm": [f"{s}Shoulder", "UpperChest", "Chest", "Spine"] for s in ("Left", "Right")},
-    **{f"{s}LowerArm": [f"{s}UpperArm"] for s in ("Left", "Right")},
-    **{f"{s}Hand": [f"{s}LowerArm"] for s in ("Left", "Right")},
-    **{f"{s}UpperLeg": ["Hips"] for s in ("Left", "Right")},
-    **{f"{s}LowerLeg": [f"{s}UpperLeg"] for s in ("Left", "Right")},
-    **{f"{s}Foot": [f"{s}LowerLeg"] for s in ("Left", "Right")},
-    **{f"{s}Toes": [f"{s}Foot"] for s in ("Left", "Right")},
-}
-ROLE_OF = {"Hips": "pelvis", "Neck": "neck", "Head": "head",
-           **{f"{S}{bone}": f"{role}_{s}" for S, s in (("Left", "l"), ("Right", "r")) for bone, role in (
-               ("Shoulder", "clavicle"), ("UpperArm", "upper_arm"), ("LowerArm", "forearm"), ("Hand", "hand"),
-               ("UpperLeg", "hip"), ("LowerLeg", "knee"), ("Foot", "ankle"), ("Toes", "toes"))}}
 
 
 @pytest.fixture(scope="module")
 def demo():
     return load_project(DEMO).build()
-
-
-def _studio_joint(roles, name: str) -> int:
-    if name in ("Spine", "Chest"):  # the demo's spine has two joints: Spine, Chest
-        return roles.spine[("Spine", "Chest").index(name)]
-    return roles[ROLE_OF[name]]
-
-
-class Receiver:
-    """A UDP socket on a free loopback port collecting datagrams on a thread."""
-
-    def __init__(self):
-        self.socket = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        self.socket.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4 << 20)
-        self.socket.bind(("127.0.0.1", 0))
-        self.socket.settimeout(0.1)
-        self.port = self.socket.getsockname()[1]
-        self.datagrams: list[bytes] = []
-        self._running = True
-        self._thread = threading.Thread(target=self._run, daemon=True)
-        self._thread.start()
-
-    def _run(self):
-        while self._running:
-            try:
-                self.datagrams.append(self.socket.recv(65536))
-            except socket.timeout:
-                continue
-
-    def close(self, expected: int, timeout: float = 5.0):
-        deadline = time.monotonic() + timeout
-        while len(self.datagrams) < expected and time.monotonic() < deadline:
-            time.sleep(0.01)
-        self._running = False
-        self._thread.join()
-        self.socket.close()
-        return self.datagrams
-
-
-def _messages(datagram: bytes) -> list[tuple[str, list]]:
-    bundle = osc_bundle.OscBundle(datagram)
-    return [(m.address, list(m.params)) for m in bundle]
-
-
-def _rebuild(messages, rest: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """Global bone positions in Unity axes from one bundle: root, then each bone at its parent's
-    position plus the parent's rotation of its rest offset (Hips: at its received position)."""
-    root = next(args for address, args in messages if address == "/VMC/Ext/Root/Pos")
-    root_rotation = Rotation.from_quat(root[4:8])
-    bones = {args[0]: args[1:] for address, args in messages if address == "/VMC/Ext/Bone/Pos"}
-    positions, rotations = {}, {}
-    for name, values in bones.items():  # the sender lists parents first
-        local = Rotation.from_quat(values[3:7])
-        if name == "Hips":
-            positions[name] = np.array(root[1:4]) + root_rotation.apply(values[0:3])
-            rotations[name] = root_rotation * local
-            continue
-        parent = next(p for p in UNITY_PARENTS[name] if p in bones)
-        positions[name] = positions[parent] + rotations[parent].apply(rest[name])
-        rotations[name] = rotations[parent] * local
-    return positions
 
 
 def _scripted(path: Path, demo) -> float:
@@ -137,23 +57,23 @@ def test_a_loopback_receiver_rebuilds_every_joint_within_1mm_in_every_bundle(dem
     assert len(datagrams) == len(take) == 180
     assert elapsed >= duration - 1 / 60  # real rate: never faster than the take
 
-    first = _messages(datagrams[0])
+    first = messages(datagrams[0])
     rest = {args[0]: np.array(args[1:4]) for address, args in first if address == "/VMC/Ext/Bone/Pos"}
     assert set(rest) == set(ROLE_OF) | {"Spine", "Chest"}  # 21 bones: the Bandai skeleton maps one to one
     roles = demo.character.roles
     worst, times = 0.0, []
     for datagram, (_, _, out) in zip(datagrams, take.steps):
-        messages = _messages(datagram)
-        addresses = [address for address, _ in messages]
+        bundle = messages(datagram)
+        addresses = [address for address, _ in bundle]
         assert addresses[0] == "/VMC/Ext/Root/Pos" and addresses[-2:] == ["/VMC/Ext/T", "/VMC/Ext/OK"]
-        assert messages[-1][1] == [1, 3, 0]
-        times.append(messages[-2][1][0])
-        for address, args in messages:
+        assert bundle[-1][1] == [1, 3, 0]
+        times.append(bundle[-2][1][0])
+        for address, args in bundle:
             if address == "/VMC/Ext/Bone/Pos" and args[0] != "Hips":
                 assert np.array_equal(args[1:4], rest[args[0]])  # the rest pose never changes
-        unity = _rebuild(messages, rest)
+        unity = rebuild(bundle, rest)
         for name, position in unity.items():
-            studio = out.pose.global_positions[_studio_joint(roles, name)]
+            studio = out.pose.global_positions[studio_joint(roles, name)]
             worst = max(worst, float(np.linalg.norm(position * [-1, 1, 1] - studio)))
     assert worst < 1e-3, f"{worst * 1000:.3f} mm"
     print(f"loopback: {len(datagrams)} bundles, worst joint {worst * 1000:.6f} mm")
@@ -167,7 +87,7 @@ def test_the_rest_is_a_t_pose_in_unity_axes(demo):
     """Facing +Z with Y up in Unity's left-handed axes: the left arm out along -X, legs down, toes forward."""
     sender = VmcSender(rig_for(demo.controller()))
     stand = demo.pose.features.decode(demo.pose.feature(np.zeros(demo.pose.k)))
-    rest = {args[0]: np.array(args[1:4]) for address, args in _messages(sender.bundle(stand, 0.0))
+    rest = {args[0]: np.array(args[1:4]) for address, args in messages(sender.bundle(stand, 0.0))
             if address == "/VMC/Ext/Bone/Pos"}
 
     def direction(name):
@@ -183,7 +103,7 @@ def test_the_rest_is_a_t_pose_in_unity_axes(demo):
         assert direction(f"{side}Toes")[2] > 0.6  # forward, and down to the ground
         assert np.sign(rest[f"{side}UpperLeg"][0]) == x
     # the average pose's arms hang down: the upper arm turns the T-pose arm about Unity's z (forward)
-    local = {args[0]: Rotation.from_quat(args[4:8]) for address, args in _messages(sender.bundle(stand, 0.0))
+    local = {args[0]: Rotation.from_quat(args[4:8]) for address, args in messages(sender.bundle(stand, 0.0))
              if address == "/VMC/Ext/Bone/Pos"}
     hanging = (local["Hips"] * local["Spine"] * local["Chest"] * local["LeftShoulder"] * local["LeftUpperArm"]).apply(
         direction("LeftLowerArm"))

@@ -55,7 +55,7 @@ class MainWindow(QMainWindow):
         self.add_tab(self.action_tab, "Action models")
         self.selection_editor = SelectionEditor(self.context)
         self.add_tab(self.selection_editor, "Selection space")
-        self.performance_tab = PerformanceTab(self.context)
+        self.performance_tab = PerformanceTab(self.context, settings=self.settings)
         self.add_tab(self.performance_tab, "Performance")
         self.motion_panel = MotionPanel(self.context)
         self.motion_dock = self.add_dock(self.motion_panel, "Motion list", Qt.DockWidgetArea.LeftDockWidgetArea)

@@ -26,6 +26,7 @@ from .selection_editor import SelectionEditor
 from .slider_panel import SliderPanel
 from .take_actions import TakeActions
 from .take_panel import TakePanel
+from .vmc_panel import VmcPanel
 
 RATE_HZ = 60
 MONITOR_EVERY = 3
@@ -36,9 +37,10 @@ IDLE_S = 0.5
 
 
 class PerformanceTab(QWidget):
-    """Perform the open project's built models live; record takes into the project."""
+    """Perform the open project's built models live; record takes into the project; stream the
+    character over the VMC protocol (its address kept in `settings`)."""
 
-    def __init__(self, context: ProjectContext, parent=None):
+    def __init__(self, context: ProjectContext, parent=None, settings=None):
         super().__init__(parent)
         self.context = context
         self.session: PerformanceSession | None = None
@@ -50,6 +52,7 @@ class PerformanceTab(QWidget):
         self.sliders = SliderPanel()
         self.monitors = MonitorPanel()
         self.devices = DevicePanel()
+        self.vmc = VmcPanel(settings)
         self.takes = TakePanel()
         self.notice = TextLine()  # why the project cannot perform (or performs its last good models)
         self.notice.setVisible(False)
@@ -86,7 +89,7 @@ class PerformanceTab(QWidget):
         column = QVBoxLayout(side)
         column.setContentsMargins(0, 0, 0, 0)
         column.setSpacing(4)
-        for widget in (self.devices, self.selection, self.sliders):
+        for widget in (self.devices, self.vmc, self.selection, self.sliders):
             column.addWidget(widget)
         column.addStretch(1)
         scroll = QScrollArea()
@@ -116,6 +119,7 @@ class PerformanceTab(QWidget):
             return
         dt = self.ticks.tick()
         out = session.step(dt)
+        self.vmc.send(out.pose)
         self.frames += 1
         if self.frames % MONITOR_EVERY == 0:  # before the figures: see _refresh_readouts
             self._refresh_readouts()
@@ -141,6 +145,7 @@ class PerformanceTab(QWidget):
         else:
             self.monitors.show_rate(meter.fps(), meter.latency_ms(50), meter.latency_ms(95))
         self.devices.refresh(session.driver.pipeline.tracked if session.device is not None else None)
+        self.vmc.refresh()
         self.take_actions.refresh()
 
     # --- actions -------------------------------------------------------------------------------
@@ -179,6 +184,7 @@ class PerformanceTab(QWidget):
             self._project.take_removed.disconnect(self._on_takes_changed)
         self.take_actions.discard("The project changed: the recording was discarded.")
         self.session = None
+        self.vmc.set_controller(None)
         self.take_actions.bind(None)
         self.stage.hide_figures()  # the previous project's character goes
         self.sliders.set_models([], 0)
@@ -201,6 +207,7 @@ class PerformanceTab(QWidget):
             self.take_actions.stop()
         controller = built.controller()
         self.session = PerformanceSession(controller, built.hand_driver(controller))
+        self.vmc.set_controller(controller)
         self.take_actions.bind(self.session, built)
         self.session.device = self.devices.device
         if self.calibration is not None:
@@ -273,4 +280,5 @@ class PerformanceTab(QWidget):
         if self.take_actions.recording:
             self.take_actions.stop()
         self.devices.stop()
+        self.vmc.stop()
         super().closeEvent(event)
