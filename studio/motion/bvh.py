@@ -3,7 +3,9 @@
 Position channels on a joint *replace* that component of its OFFSET (as Blender and bvhio read
 them). The MOTION block is parsed by one vectorised numpy call streaming from the file; only when
 that call fails does a line-by-line scan run, to name the line and what was wrong with it. Numbers
-use the syntax np.loadtxt reads (decimal, optional exponent), and must be finite.
+use the syntax np.loadtxt reads (decimal, optional exponent), and must be finite and within
+±MAX_VALUE; counts are whole numbers (at most 6 channels a joint, MAX_FRAMES frames). Reading and writing are
+iterative and linear in the file's size, whatever its depth or line lengths.
 """
 from __future__ import annotations
 
@@ -12,6 +14,7 @@ import math
 import os
 import re
 import warnings
+from collections import deque
 from pathlib import Path
 
 import numpy as np
@@ -20,9 +23,12 @@ from .motion import Motion
 from .skeleton import POSITION_CHANNELS, ROTATION_CHANNELS, Skeleton
 
 KNOWN_CHANNELS = POSITION_CHANNELS + ROTATION_CHANNELS
-_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?", re.ASCII)
+# one way to match each number, so a long token that fails does not backtrack quadratically
+_NUMBER = re.compile(r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?", re.ASCII)
 _COUNT = re.compile(r"\d+", re.ASCII)
 _LINE_BREAK = re.compile(rb"\r\n|\r|\n")
+MAX_VALUE = 1e12  # no real offset, position (cm, inches) or angle (degrees) comes near
+MAX_FRAMES = 10**9  # counts are checked by their digits first: int() refuses past 4300 of them
 
 
 class BVHError(ValueError):
@@ -41,11 +47,18 @@ class BVHWarning(UserWarning):
 def _finite(text: str, what: str) -> float:
     """`text` as a finite float; ValueError saying what was expected otherwise."""
     if not _NUMBER.fullmatch(text) and text.lstrip("+-").lower() not in ("nan", "inf", "infinity"):
-        raise ValueError(f"expected {what}, found {text!r}")
+        raise ValueError(f"expected {what}, found {_short(text)}")
     value = float(text)
     if not math.isfinite(value):
-        raise ValueError(f"expected {what}, found {text!r}, which is not finite")
+        raise ValueError(f"expected {what}, found {_short(text)}, which is not finite")
+    if abs(value) > MAX_VALUE:
+        raise ValueError(f"expected {what}, found {_short(text)}, beyond ±{MAX_VALUE:g}")
     return value
+
+
+def _short(text: str) -> str:
+    """`text` quoted, cut to 40 characters (a 5,000-digit token is not worth printing)."""
+    return repr(text) if len(text) <= 40 else f"{text[:20]!r}…({len(text)} characters)"
 
 
 def _not_utf8(path) -> BVHError:
@@ -65,7 +78,7 @@ class _Header:
     def __init__(self, path, stream):
         self.path, self.stream = path, stream
         self.line_no = 0
-        self.tokens: list[str] = []
+        self.tokens: deque[str] = deque()
         self.token_line = 0
 
     def _fill(self) -> bool:
@@ -74,7 +87,7 @@ class _Header:
             if not line:
                 return False
             self.line_no += 1
-            self.tokens = line.split()
+            self.tokens = deque(line.split())
         self.token_line = self.line_no
         return True
 
@@ -89,12 +102,12 @@ class _Header:
     def next(self, expected: str) -> str:
         if not self._fill():
             raise self._end_of_file(expected)
-        return self.tokens.pop(0)
+        return self.tokens.popleft()
 
     def keyword(self, word: str) -> None:
         token = self.next(repr(word))
         if token != word:
-            raise self.error(f"expected {word!r}, found {token!r}")
+            raise self.error(f"expected {word!r}, found {_short(token)}")
 
     def number(self, what: str) -> float:
         token = self.next(what)
@@ -103,23 +116,28 @@ class _Header:
         except ValueError as exc:
             raise self.error(str(exc)) from None
 
-    def count(self, what: str) -> int:
+    def count(self, what: str, most: int) -> int:
         token = self.next(what)
         if not _COUNT.fullmatch(token):
-            raise self.error(f"expected {what} (a whole number), found {token!r}")
-        return int(token)
+            raise self.error(f"expected {what} (a whole number), found {_short(token)}")
+        digits = token.lstrip("0") or "0"
+        if len(digits) > len(str(most)) or int(digits) > most:
+            shown = digits if len(digits) <= 40 else f"a {len(digits)}-digit number"
+            raise self.error(f"expected {what} of at most {most}, found {shown}")
+        return int(digits)
 
     def offset(self) -> list[float]:
         self.keyword("OFFSET")
         return [self.number("an OFFSET value") for _ in range(3)]
 
     def rest_of_line(self) -> list[str]:
-        rest, self.tokens = self.tokens, []
+        rest, self.tokens = list(self.tokens), deque()
         return rest
 
 
 def _read_hierarchy(header: _Header) -> Skeleton:
     names, parents, offsets, channels, end_sites, end_offsets = [], [], [], [], [], []
+    seen: set[str] = set()
     header.keyword("HIERARCHY")
     stack: list[int] = []  # the open joints, innermost last
     while True:
@@ -131,21 +149,20 @@ def _read_hierarchy(header: _Header) -> Skeleton:
             name_tokens = header.rest_of_line()
             if name_tokens[-1:] == ["{"]:
                 name_tokens.pop()
-                header.tokens = ["{"]
+                header.tokens = deque(["{"])
             if not name_tokens:
                 raise header.error(f"expected a joint name after {token}")
             name = " ".join(name_tokens)
-            if name in names:
-                raise header.error(f"duplicate joint name {name!r}")
+            if name in seen:
+                raise header.error(f"duplicate joint name {_short(name)}")
+            seen.add(name)
             header.keyword("{")
             parents.append(stack[-1] if stack else -1)
             names.append(name)
             offsets.append(header.offset())
             header.keyword("CHANNELS")
-            count = header.count("a channel count")
+            count = header.count("a channel count", 6)
             joint_channels = tuple(header.rest_of_line())
-            if count > 6:
-                raise header.error(f"expected at most 6 channels per joint, found {count}")
             if len(joint_channels) != count:
                 raise header.error(f"CHANNELS declares {count} channels but lists {len(joint_channels)}")
             unknown = [ch for ch in joint_channels if ch not in KNOWN_CHANNELS]
@@ -170,7 +187,7 @@ def _read_hierarchy(header: _Header) -> Skeleton:
                 raise header.error(f"missing '}}' to close joint {names[stack[-1]]!r} before MOTION")
             break
         else:
-            raise header.error(f"expected {expected}, found {token!r}")
+            raise header.error(f"expected {expected}, found {_short(token)}")
     return Skeleton(
         names=names,
         parents=np.asarray(parents, dtype=int),
@@ -187,19 +204,19 @@ def _label(header: _Header, word: str) -> None:
     if token == word:
         header.keyword(":")
     elif token != f"{word}:":
-        raise header.error(f"expected '{word}:', found {token!r}")
+        raise header.error(f"expected '{word}:', found {_short(token)}")
 
 
 def _read_motion_header(header: _Header) -> tuple[int, float]:
     _label(header, "Frames")
-    frames = header.count("a frame count")
+    frames = header.count("a frame count", MAX_FRAMES)
     header.keyword("Frame")
     _label(header, "Time")
     frame_time = header.number("a frame time")
     if frame_time <= 0:
         raise header.error(f"expected a positive frame time, found {frame_time:g}")
     if header.tokens:
-        raise header.error(f"unexpected {header.tokens[0]!r} after the frame time")
+        raise header.error(f"unexpected {_short(header.tokens[0])} after the frame time")
     return frames, frame_time
 
 
@@ -237,7 +254,7 @@ def _read_rows(path, stream, first_line: int, num_channels: int) -> np.ndarray:
         raise _diagnose_rows(path, first_line, num_channels) from None
     if rows.size == 0:
         return np.zeros((0, num_channels))
-    if rows.shape[1] != num_channels or not np.isfinite(rows).all():
+    if rows.shape[1] != num_channels or not (np.abs(rows) <= MAX_VALUE).all():  # NaN fails too
         raise _diagnose_rows(path, first_line, num_channels)
     return rows
 
@@ -325,27 +342,39 @@ def _format_offset(values) -> str:
     return " ".join(f"{v:.9g}" for v in values)
 
 
+_MAX_INDENT = 32  # levels: deeper joints are written at this indent, so the text stays linear in depth
+
+
 def dumps(motion: Motion) -> str:
-    """The BVH text of a motion (hierarchy, channel orders and values as held)."""
+    """The BVH text of a motion (hierarchy, channel orders and values as held); iterative and
+    linear in the skeleton's size, whatever its depth."""
     skeleton = motion.skeleton
+    children: list[list[int]] = [[] for _ in skeleton.names]
+    sites: list[list[int]] = [[] for _ in skeleton.names]
+    for j, p in enumerate(skeleton.parents.tolist()):
+        if p >= 0:
+            children[p].append(j)
+    for e, j in enumerate(skeleton.end_sites.tolist()):
+        sites[j].append(e)
     out = io.StringIO()
     out.write("HIERARCHY\n")
-
-    def write_joint(j: int, depth: int) -> None:
-        pad = "  " * depth
+    # a stack of (joint, depth), or (~joint, depth) for the closing of a joint already written
+    stack = [(int(r), 0) for r in reversed(np.flatnonzero(skeleton.parents < 0))]
+    while stack:
+        j, depth = stack.pop()
+        pad = "  " * min(depth, _MAX_INDENT)
+        if j < 0:
+            for e in sites[~j]:
+                out.write(f"{pad}  End Site\n{pad}  {{\n")
+                out.write(f"{pad}    OFFSET {_format_offset(skeleton.end_offsets[e])}\n{pad}  }}\n")
+            out.write(f"{pad}}}\n")
+            continue
         keyword = "ROOT" if skeleton.parents[j] < 0 else "JOINT"
         out.write(f"{pad}{keyword} {skeleton.names[j]}\n{pad}{{\n")
         out.write(f"{pad}  OFFSET {_format_offset(skeleton.offsets[j])}\n")
         out.write(f"{pad}  CHANNELS {len(skeleton.channels[j])} {' '.join(skeleton.channels[j])}".rstrip() + "\n")
-        for c in skeleton.children(j):
-            write_joint(c, depth + 1)
-        for e in np.flatnonzero(skeleton.end_sites == j):
-            out.write(f"{pad}  End Site\n{pad}  {{\n")
-            out.write(f"{pad}    OFFSET {_format_offset(skeleton.end_offsets[e])}\n{pad}  }}\n")
-        out.write(f"{pad}}}\n")
-
-    for root in np.flatnonzero(skeleton.parents < 0):
-        write_joint(int(root), 0)
+        stack.append((~j, depth))
+        stack.extend((c, depth + 1) for c in reversed(children[j]))
     out.write(f"MOTION\nFrames: {motion.num_frames}\nFrame Time: {float(motion.frame_time)!r}\n")
     rows = _join_channels(motion)
     if rows.size:

@@ -30,9 +30,11 @@ def euler_to_matrix(euler_deg: np.ndarray, orders: Sequence[str]) -> np.ndarray:
     """(..., J, 3) degrees, one intrinsic order per joint -> (..., J, 3, 3) rotation matrices.
 
     R = R_a(α) · R_b(β) · R_c(γ) for order "abc": each factor from scipy, multiplied in
-    batches (scipy's own `from_euler` solves the general case and is ~4x slower here).
+    batches (scipy's own `from_euler` solves the general case and is ~4x slower here). Angles
+    are first reduced modulo 360° (exact, and no change below 360°), so any finite angle gives
+    its rotation: scipy squares a rotation vector's angle, which overflows past ~1e154 rad.
     """
-    euler = np.radians(np.asarray(euler_deg, dtype=np.float64))
+    euler = np.radians(np.fmod(np.asarray(euler_deg, dtype=np.float64), 360.0))
     out = np.empty(euler.shape[:-1] + (3, 3))
     for order, idx in _by_order(orders).items():
         angles = euler[..., idx, :].reshape(-1, 3)
