@@ -32,6 +32,8 @@ RATE_HZ = 60
 MONITOR_EVERY = 3
 """Ticks between refreshes of the selection point, the monitors and the device status (20 Hz at
 60 Hz): each costs a raster repaint of its panel before the window is composed."""
+WHEEL_T = 0.05
+"""How far one notch of the mouse wheel over the selection space pushes t."""
 IDLE_S = 0.5
 """With no paint for this long the rate readout says the character is still."""
 
@@ -67,9 +69,11 @@ class PerformanceTab(QWidget):
         self.timer.timeout.connect(self.tick)
         self.sliders.theta_changed.connect(lambda j, v: self.session and self.session.manual.set_theta(j, v))
         self.sliders.phi_changed.connect(lambda j, v: self.session and self.session.manual.set_phi(j, v))
+        self.sliders.t_changed.connect(lambda v: self.session and self.session.manual.set_t(v))
         self.sliders.execute_requested.connect(self.execute)
         self.selection.clicked.connect(self._on_selection_clicked)
         self.selection.double_clicked.connect(self._on_selection_double_clicked)
+        self.selection.wheeled.connect(self._on_selection_wheeled)
         self.devices.device_changed.connect(self._on_device_changed)
         self.devices.calibrate_requested.connect(self.open_calibration)
         self.takes.reset_requested.connect(self.reset_character)
@@ -246,7 +250,8 @@ class PerformanceTab(QWidget):
             n = min(len(values), len(kept))
             values[:n] = kept[:n]
         new.s[:] = old.s
-        self.sliders.set_values(new.theta, new.phi)
+        new.t = old.t
+        self.sliders.set_values(new.theta, new.phi, new.t)
 
     def _on_device_changed(self, device) -> None:
         if self.session is not None:
@@ -260,6 +265,13 @@ class PerformanceTab(QWidget):
     def _on_selection_double_clicked(self, x: float, y: float) -> None:
         self._on_selection_clicked(x, y)
         self.execute()
+
+    def _on_selection_wheeled(self, notches: float) -> None:
+        """The wheel pushes t as the t slider does (forward: further through the action)."""
+        if self.session is not None and self.session.device is None and self.session.controller.actions:
+            manual = self.session.manual
+            manual.set_t(manual.t + WHEEL_T * notches)
+            self.sliders.set_values(manual.theta, manual.phi, manual.t)
 
     def _on_calibration_finished(self) -> None:
         if self.session is not None and self.calibration.feed in self.session.taps:

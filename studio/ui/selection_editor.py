@@ -7,7 +7,7 @@ from collections.abc import Sequence
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QRectF, Qt, Signal
+from PySide6.QtCore import QEvent, QRectF, Qt, Signal
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QVBoxLayout, QWidget
 
 from studio.model.selection import SelectionSpace
@@ -93,10 +93,12 @@ class SelectionEditor(QWidget):
     """Drag a model to move it; click it to select it, then drag the square on its circle to set its
     radius, or "Auto radius" to give it back to the nearest-neighbour rule. Each drag is previewed
     live (view state: the field follows) and pushed as one command on release. `editable=False` shows the same space read-only (performance tab).
-    clicked(x, y) / double_clicked(x, y): the user clicked that point of the space."""
+    clicked(x, y) / double_clicked(x, y): the user clicked that point of the space; wheeled(notches):
+    the mouse wheel turned over it (positive away from the user; it never zooms the space)."""
 
     clicked = Signal(float, float)
     double_clicked = Signal(float, float)
+    wheeled = Signal(float)
 
     def __init__(self, context: ProjectContext, editable: bool = True, parent=None):
         super().__init__(parent)
@@ -122,6 +124,7 @@ class SelectionEditor(QWidget):
         self.point.setVisible(False)
         self.plot.addItem(self.point)
         self.plot.scene().sigMouseClicked.connect(self._on_scene_clicked)
+        self.plot.viewport().installEventFilter(self)
 
         self.info = QLabel()
         self.auto_button = QPushButton("Auto radius")
@@ -254,6 +257,12 @@ class SelectionEditor(QWidget):
             command = commands.set_selection_radius(self.context.project, self.selected, "auto")
             command.merge_id = None  # a click is its own step, not the continuation of a radius drag
             self.context.push(command)
+
+    def eventFilter(self, watched, event) -> bool:
+        if event.type() == QEvent.Type.Wheel and watched is self.plot.viewport():
+            self.wheeled.emit(event.angleDelta().y() / 120.0)
+            return True
+        return super().eventFilter(watched, event)
 
     def _on_scene_clicked(self, event) -> None:
         if event.button() != Qt.MouseButton.LeftButton:

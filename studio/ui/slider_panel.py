@@ -1,4 +1,5 @@
-"""The mouse fallback's sliders (METHOD §8): θ of the pose model, φ of the selected action, execute."""
+"""The mouse fallback's sliders (METHOD §8): θ of the pose model, φ of the selected action, the push
+t, execute."""
 from __future__ import annotations
 
 from PySide6.QtCore import QSignalBlocker, Qt, Signal
@@ -10,10 +11,11 @@ STEPS = 100
 
 class SliderPanel(QGroupBox):
     """θ sliders (one per pose component) and φ sliders (as many as the largest action model has;
-    those the selected model lacks are disabled). Emits values in [-1, 1]."""
+    those the selected model lacks are disabled), in [-1, 1]; the push t in [0, 1]."""
 
     theta_changed = Signal(int, float)
     phi_changed = Signal(int, float)
+    t_changed = Signal(float)
     execute_requested = Signal()
 
     def __init__(self, parent=None):
@@ -24,6 +26,13 @@ class SliderPanel(QGroupBox):
         self.theta: list[QSlider] = []
         self.phi: list[QSlider] = []
         self.phi_labels: list[QLabel] = []
+        self.t = QSlider(Qt.Orientation.Horizontal)
+        self.t.setRange(0, STEPS)
+        self.t.setFocusPolicy(Qt.FocusPolicy.ClickFocus)
+        self.t.setToolTip("Push the selected action through its time (also the mouse wheel over the selection "
+                          "space): past 0 it starts, pull back before its time of no return to undo it")
+        self.t.valueChanged.connect(lambda value: self.t_changed.emit(value / STEPS))
+        self.t_label = QLabel("t push")
         self.execute = QPushButton("Execute (Space / double-click)")
         self.execute.clicked.connect(self.execute_requested)
 
@@ -31,7 +40,7 @@ class SliderPanel(QGroupBox):
         """One θ slider per name, phi_count φ sliders; all at 0."""
         while self.grid.count():
             item = self.grid.takeAt(0)
-            if item.widget() is not None and item.widget() is not self.execute:
+            if item.widget() is not None and item.widget() not in (self.execute, self.t, self.t_label):
                 item.widget().hide()  # at once: deleteLater waits for the event loop
                 item.widget().deleteLater()
         self.theta = [self._slider(row, name, self.theta_changed, j) for row, (j, name) in enumerate(enumerate(theta_names))]
@@ -39,7 +48,14 @@ class SliderPanel(QGroupBox):
         for j in range(phi_count):
             self.phi.append(self._slider(len(theta_names) + j, f"φ{j + 1}", self.phi_changed, j))
             self.phi_labels.append(self.grid.itemAtPosition(len(theta_names) + j, 0).widget())
-        self.grid.addWidget(self.execute, len(theta_names) + phi_count, 0, 1, 2)
+        row = len(theta_names) + phi_count
+        self.grid.addWidget(self.t_label, row, 0)
+        self.grid.addWidget(self.t, row, 1)
+        self.t_label.setVisible(phi_count > 0)  # a project without action models has nothing to push
+        self.t.setVisible(phi_count > 0)
+        with QSignalBlocker(self.t):
+            self.t.setValue(0)
+        self.grid.addWidget(self.execute, row + 1, 0, 1, 2)
 
     def set_phi_names(self, names: list[str]) -> None:
         """Label the selected model's φ sliders; the rest are disabled."""
@@ -49,9 +65,9 @@ class SliderPanel(QGroupBox):
             slider.setEnabled(active)
             label.setEnabled(active)
 
-    def set_values(self, theta, phi) -> None:
+    def set_values(self, theta, phi, t: float = 0.0) -> None:
         """Move the sliders without emitting (model -> widget)."""
-        for sliders, values in ((self.theta, theta), (self.phi, phi)):
+        for sliders, values in ((self.theta, theta), (self.phi, phi), ([self.t], [t])):
             for slider, value in zip(sliders, values):
                 with QSignalBlocker(slider):
                     slider.setValue(round(float(value) * STEPS))

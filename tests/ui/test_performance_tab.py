@@ -108,7 +108,7 @@ def test_a_replayed_recording_drives_the_character_and_the_monitors(tab, qtbot, 
     assert tab.devices.start()
     assert not tab.sliders.isEnabled()
     qtbot.waitUntil(lambda: tab.session.hand_frames > 150, timeout=4000)  # about 1.5 s of the 3.7 s claps
-    qtbot.wait(100)
+    qtbot.waitUntil(lambda: tab.stage.meter.summary()["paints"] > 20, timeout=4000)  # a loaded machine paints less
     assert np.abs(tab.session.controls.theta).max() > 0.1
     assert np.abs(tab.monitors.theta.values).max() > 0.1
     assert np.linalg.norm(tab.stage.figure.positions - first, axis=-1).max() > 0.02
@@ -243,3 +243,38 @@ def test_a_real_websocket_stream_drives_the_tab_and_it_survives_the_server_going
     qtbot.waitUntil(lambda: tab.session.hand_frames > frames + 50, timeout=8000)  # it reconnected by itself
     assert tab.devices.status.text.startswith("connected")
     again.kill()
+
+
+def _wheel(widget, notches):
+    """A real wheel turn over the widget's centre (120 = one notch, positive away from the user)."""
+    from PySide6.QtCore import QPoint
+    from PySide6.QtGui import QWheelEvent
+    from PySide6.QtWidgets import QApplication
+
+    centre = QPointF(widget.width() / 2, widget.height() / 2)
+    event = QWheelEvent(centre, widget.mapToGlobal(centre), QPoint(), QPoint(0, round(120 * notches)),
+                        Qt.MouseButton.NoButton, Qt.KeyboardModifier.NoModifier, Qt.ScrollPhase.NoScrollPhase, False)
+    QApplication.sendEvent(widget, event)
+
+
+def test_the_t_slider_pushes_holds_and_undoes_an_action_and_the_wheel_pushes_it_too(tab, qtbot):
+    run = manual_ticks(tab)
+    tab.selection.clicked.emit(-0.5, 0.0)  # the jab (no return at 0.6)
+    run(1)
+    tab.sliders.t.setValue(30)  # as the user drags it to 0.3
+    out = run(60)
+    assert out.action == "jab" and out.state is ActionState.EXECUTING and out.t == pytest.approx(0.3)  # held there
+    tab.sliders.t.setValue(0)  # pulled back before the time of no return: undone
+    states = [run(1).state for _ in range(60)]
+    assert ActionState.PAST_NO_RETURN not in states and states[-1] is ActionState.IDLE
+    assert tab.session.output.action is None
+    view = tab.selection.plot.getPlotItem().vb.viewRange()
+    for _ in range(14):  # 14 notches of 0.05 over the selection space: t = 0.7, past the time of no return
+        _wheel(tab.selection.plot.viewport(), 1)
+    assert tab.session.manual.t == pytest.approx(0.7) and tab.sliders.t.value() == 70
+    assert tab.selection.plot.getPlotItem().vb.viewRange() == view  # the wheel does not zoom the space
+    states = [run(1).state for _ in range(60)]
+    assert ActionState.PAST_NO_RETURN in states
+    tab.sliders.t.setValue(0)  # too late to undo: it plays out
+    times = [run(1).t for _ in range(60)]
+    assert max(times) == 1.0 and tab.session.output.state is not ActionState.EXECUTING
