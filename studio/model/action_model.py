@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .assignment import ACTION_DOFS, Assignment, assign, com_shifts
+from .continuity import Anchor, continue_from
 from .features import FeatureSpace, Pose
 from .pca import PCA, ModelError, fit_pca
 from .pose_model import com_of_features
@@ -67,6 +68,7 @@ class ActionModel:
     assignment: Assignment
     no_return: float
     moves_body: bool
+    continuity: np.ndarray | None = None  # (n',) |cos| with the previous build's components (continuity.py)
 
     @property
     def n_phi(self) -> int:
@@ -117,8 +119,10 @@ class ActionModel:
 def build_action_model(
     name: str, features: FeatureSpace, examples: list[ActionExample], n_phi: int = 3,
     no_return: float = 0.5, moves_body: bool = False, overrides: Mapping[str, int] | None = None,
+    anchor: Anchor | None = None,
 ) -> ActionModel:
-    """PCA over the examples' key poses, Eq. 4 finger assignment, the affine blend matrix."""
+    """PCA over the examples' key poses, Eq. 4 finger assignment, the affine blend matrix; with
+    the previous build's `anchor`, continuing components keep their orientation and finger."""
     if len(examples) < 2:
         raise ModelError(f"action model {name!r}: needs at least 2 examples, has {len(examples)}")
     for i, e in enumerate(examples):
@@ -127,11 +131,11 @@ def build_action_model(
     t_key = float(np.mean([e.key / (len(e.features) - 1) for e in examples]))
     t_key = min(max(t_key, 1e-3), 1 - 1e-3)
     keys = np.stack([e.features[e.key] for e in examples])
-    pca = fit_pca(keys, n_phi, f"action model {name!r}")
+    pca, kept, continuity = continue_from(fit_pca(keys, n_phi, f"action model {name!r}"), anchor)
     weights = pca.project(keys)
     augmented = np.vstack([weights.T, np.ones(len(examples))])
     shifts = com_shifts(pca, com_of_features(features))
     return ActionModel(
         name, features, tuple(examples), t_key, pca, np.linalg.pinv(augmented), shifts,
-        assign(shifts, (), ACTION_DOFS, overrides), float(no_return), moves_body,
+        assign(shifts, (), ACTION_DOFS, overrides, kept), float(no_return), moves_body, continuity,
     )

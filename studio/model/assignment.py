@@ -39,13 +39,16 @@ class Assignment:
 
 def assign(
     shifts: np.ndarray, axes: tuple[str, ...], fingers: tuple[str, ...],
-    overrides: Mapping[str, int] | None = None,
+    overrides: Mapping[str, int] | None = None, kept: Mapping[str, tuple[int, float]] | None = None,
 ) -> Assignment:
     """Eq. 4 assignment: the component with the largest |ΔC_j.x| drives axes[0], then y, z
     (each component used once); of the rest the largest |ΔC_j| drive the fingers in order.
-    `overrides` (DOF -> component) are taken first; the remaining DOFs are assigned as above."""
+    `overrides` (DOF -> component, the author's) are taken first, then `kept` (DOF ->
+    (component, sign), carried from the previous build: `continuity.continue_from`) where
+    neither the DOF nor the component is taken; the remaining DOFs are assigned as above."""
     k = shifts.shape[0]
     chosen: dict[str, int] = {}
+    sign: dict[str, float] = {}
     for dof, c in (overrides or {}).items():
         if dof not in axes + fingers:
             raise ModelError(f"unknown hand DOF {dof!r} in the assignment (expected one of {', '.join(axes + fingers)})")
@@ -54,6 +57,9 @@ def assign(
         if c in chosen.values():
             raise ModelError(f"component {c} is assigned to two hand DOFs")
         chosen[dof] = int(c)
+    for dof, (c, s) in (kept or {}).items():
+        if dof in axes + fingers and (chosen.get(dof) == c or (dof not in chosen and c not in chosen.values())):
+            chosen[dof], sign[dof] = int(c), float(s)
     free = [c for c in range(k) if c not in chosen.values()]
     for axis, dof in enumerate(axes):
         if dof not in chosen and free:
@@ -64,9 +70,8 @@ def assign(
     for dof in fingers:
         if dof not in chosen and by_size:
             chosen[dof] = by_size.pop(0)
-    sign = {dof: 1.0 for dof in chosen}
     for axis, dof in enumerate(axes):
-        if dof in chosen and shifts[chosen[dof], axis] < 0:
-            sign[dof] = -1.0
+        if dof in chosen and dof not in sign:
+            sign[dof] = -1.0 if shifts[chosen[dof], axis] < 0 else 1.0
     order = [d for d in axes + fingers if d in chosen]
-    return Assignment({d: chosen[d] for d in order}, {d: sign[d] for d in order})
+    return Assignment({d: chosen[d] for d in order}, {d: sign.get(d, 1.0) for d in order})

@@ -7,7 +7,7 @@ fixed pelvis-to-hip bones some skeletons have). Positions are metres, angles rad
 
 Rotations are Euler angles (intrinsic YZX: the middle axis is roll, which bodies rarely turn by
 90°) of the deviation from one reference rotation per joint for the whole project, the joint's
-mean over the examples: R = R_ref · Δ for joint rotations, R = Δ · R_ref for the pelvis and feet
+mean over the poses the space is fitted to (the build fits it to the pose model's examples): R = R_ref · Δ for joint rotations, R = Δ · R_ref for the pelvis and feet
 (so their Δ axes are the frame's x, y, z). Angles stay small and far from gimbal lock.
 """
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """Principal component analysis of feature vectors and Eq. 2–3 synthesis (METHOD §4)."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -49,6 +49,13 @@ class PCA:
     def synthesize(self, weights: np.ndarray) -> np.ndarray:
         """Eq. 2: f = Σ_j w_j p_j + f_average, (..., k) -> (..., D)."""
         return np.asarray(weights) @ self.components.T + self.mean
+
+    def flipped(self, signs: np.ndarray) -> "PCA":
+        """The same model with component j negated where signs[j] < 0: p_j -> -p_j, and its
+        example weights' range [w_min, w_max] -> [-w_max, -w_min] (Eq. 3 stays the examples' range)."""
+        negate = np.asarray(signs) < 0
+        return replace(self, components=np.where(negate, -self.components, self.components),
+                       w_min=np.where(negate, -self.w_max, self.w_min), w_max=np.where(negate, -self.w_min, self.w_max))
 
 
 def fit_pca(examples: np.ndarray, k: int, what: str = "model") -> PCA:

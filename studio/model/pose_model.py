@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .assignment import POSE_AXES, POSE_FINGERS, Assignment, assign, com_shifts
+from .continuity import Anchor, continue_from
 from .features import FeatureSpace, Pose
 from .mass import centre_of_mass
 from .pca import PCA, fit_pca
@@ -14,12 +15,15 @@ from .pca import PCA, fit_pca
 
 @dataclass(frozen=True, eq=False)
 class PoseModel:
-    """θ (k,) in [-1, 1] -> pose. `shifts` (k, 3) is each component's ΔC (Eq. 4) in metres."""
+    """θ (k,) in [-1, 1] -> pose. `shifts` (k, 3) is each component's ΔC (Eq. 4) in metres;
+    `continuity` (k,) each component's |cos| with the previous build's (continuity.py; None:
+    built without one)."""
 
     features: FeatureSpace
     pca: PCA
     shifts: np.ndarray
     assignment: Assignment
+    continuity: np.ndarray | None = None
 
     @property
     def k(self) -> int:
@@ -40,9 +44,11 @@ def com_of_features(features: FeatureSpace):
 
 
 def build_pose_model(
-    features: FeatureSpace, examples: np.ndarray, k: int = 6, overrides: Mapping[str, int] | None = None
+    features: FeatureSpace, examples: np.ndarray, k: int = 6, overrides: Mapping[str, int] | None = None,
+    anchor: Anchor | None = None,
 ) -> PoseModel:
-    """PCA (Eq. 1) over (N, D) example feature vectors, components assigned by Eq. 4."""
-    pca = fit_pca(examples, k, "pose model")
+    """PCA (Eq. 1) over (N, D) example feature vectors, components assigned by Eq. 4; with the
+    previous build's `anchor`, continuing components keep their orientation, DOF and sign."""
+    pca, kept, continuity = continue_from(fit_pca(examples, k, "pose model"), anchor)
     shifts = com_shifts(pca, com_of_features(features))
-    return PoseModel(features, pca, shifts, assign(shifts, POSE_AXES, POSE_FINGERS, overrides))
+    return PoseModel(features, pca, shifts, assign(shifts, POSE_AXES, POSE_FINGERS, overrides, kept), continuity)

@@ -1,7 +1,7 @@
 """Build a project's models: character, feature space, pose model, action models, selection space."""
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
@@ -10,6 +10,7 @@ import numpy as np
 
 from studio.model.action_model import ActionExample, ActionModel, build_action_model
 from studio.model.character import Character, facing_yaw, local_frame
+from studio.model.continuity import Anchor
 from studio.model.features import FeatureSpace
 from studio.model.pca import ModelError
 from studio.model.pose_model import PoseModel, build_pose_model
@@ -24,7 +25,10 @@ from studio.runtime.controller import Controller, ControllerSettings
 from studio.runtime.hand_driver import HandDriver
 from studio.runtime.pipeline import InputSettings
 
-REFERENCE_FRAMES = 4000  # at most this many frames fit the reference rotations
+from .controls_file import read_anchors
+
+POSE_ANCHOR = "pose model"
+"""The pose model's key among the anchors (the action models go by their names)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -45,6 +49,11 @@ class BuiltProject:
 
     def action(self, name: str) -> ActionModel:
         return next(a for a in self.actions if a.name == name)
+
+    def anchors(self) -> dict[str, Anchor]:
+        """Every model's components, DOFs and signs, to keep them in the next build (continuity.py)."""
+        models = [(POSE_ANCHOR, self.pose)] + [(a.name, a) for a in self.actions]
+        return {name: Anchor.of(model.pca, model.assignment) for name, model in models}
 
     def controller(self) -> Controller:
         return Controller(self.pose, list(self.actions), self.selection, self.settings)
@@ -133,9 +142,17 @@ def _local(character: Character, motion: Motion, clip, frames: np.ndarray, start
     return (*frame.to_local(positions, world), local)
 
 
-def build_project(project, progress: Callable[[float, str], None] | None = None) -> BuiltProject:
-    """Build every model of `project`; a model that cannot be built raises ModelError naming it."""
+def build_project(project, progress: Callable[[float, str], None] | None = None,
+                  anchors: Mapping[str, Anchor] | None = None) -> BuiltProject:
+    """Build every model of `project`; a model that cannot be built raises ModelError naming it.
+
+    The reference rotations of the feature space are fitted to the pose model's examples alone, so
+    an edit of an action model or a trim never moves the pose model, nor one action model another.
+    `anchors` (`BuiltProject.anchors` of the previous build; else the project's saved controls
+    file, controls_file.py) keep each continuing component's orientation, hand DOF and sign."""
     report = progress or (lambda fraction, message: None)
+    if anchors is None:
+        anchors = read_anchors(project.folder) if project.folder is not None else {}
     motions = _Motions(project)
     report(0.0, "loading the character")
     character = project_character(project)
@@ -162,15 +179,13 @@ def build_project(project, progress: Callable[[float, str], None] | None = None)
         raise ModelError(f"pose model: needs at least 2 example poses, has {len(pose_samples)}")
 
     report(0.2, "fitting the feature space")
-    parts = pose_samples + [s for samples in action_samples.values() for _, s in samples]
-    positions, world, local = (np.concatenate(x) for x in zip(*parts))
-    step = max(1, len(positions) // REFERENCE_FRAMES)
-    features = FeatureSpace(character, positions[::step], world[::step], local[::step])
+    pose_positions, pose_world, pose_local = (np.concatenate(x) for x in zip(*pose_samples))
+    features = FeatureSpace(character, pose_positions, pose_world, pose_local)
 
     report(0.3, "building the pose model")
-    pose_positions, pose_world, pose_local = (np.concatenate(x) for x in zip(*pose_samples))
     pose_features = features.encode(pose_positions, pose_world, pose_local)
-    pose = build_pose_model(features, pose_features, project.pose_model.k, project.pose_model.assignment)
+    pose = build_pose_model(features, pose_features, project.pose_model.k, project.pose_model.assignment,
+                            anchors.get(POSE_ANCHOR))
     round_trip = {"pose model": _round_trip_mm(features, pose_features, pose_positions)}
 
     actions = []
@@ -188,7 +203,8 @@ def build_project(project, progress: Callable[[float, str], None] | None = None)
                 _turn(facing_yaw(character, p[0]), facing_yaw(character, p[-1])),
             ))
         actions.append(build_action_model(
-            spec.name, features, examples, spec.components, spec.no_return, spec.moves_body, spec.assignment))
+            spec.name, features, examples, spec.components, spec.no_return, spec.moves_body, spec.assignment,
+            anchors.get(spec.name)))
         round_trip[spec.name] = max(errors)
 
     radii = [None if spec.radius == "auto" else float(spec.radius) for spec in project.action_models]

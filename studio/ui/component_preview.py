@@ -10,12 +10,13 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 from PySide6.QtCore import QEvent, QObject, QSignalBlocker, Qt, Signal
-from PySide6.QtGui import QVector3D
+from PySide6.QtGui import QColor, QVector3D
 from PySide6.QtWidgets import (
     QComboBox, QFrame, QGridLayout, QHBoxLayout, QLabel, QSizePolicy, QSlider, QTableWidget, QTableWidgetItem,
     QVBoxLayout, QWidget,
 )
 
+from studio.model.continuity import change_of
 from studio.model.features import FeatureSpace
 
 from .viewport import SkeletonView, StickFigure
@@ -281,11 +282,16 @@ def component_titles(model, symbol: str = "PC") -> list[str]:
 
 class ComponentTable(QTableWidget):
     """One row per component: explained variance, the hand DOF that drives it (a combo: "auto: …"
-    follows Eq. 4, a DOF name pins it), w_min, w_max and |ΔC| in cm. Edits come out as
-    `assignment_chosen(component, dof or None)`."""
+    follows Eq. 4, a DOF name pins it), w_min, w_max, |ΔC| in cm, and how the last rebuild changed
+    it (continuity.py). Edits come out as `assignment_chosen(component, dof or None)`."""
 
     assignment_chosen = Signal(int, object)
-    HEADERS = ("Component", "Explained", "Hand DOF", "w_min", "w_max", "|ΔC| (cm)")
+    HEADERS = ("Component", "Explained", "Hand DOF", "w_min", "w_max", "|ΔC| (cm)", "Last rebuild")
+    CHANGES = {"same": ("unchanged", None, "The same component as before the last rebuild"),
+               "changed": ("changed · cos {cos:.4f}", "#e8c060", "Its examples changed; it continues the previous "
+                           "component (|cos| ≥ 0.9) and keeps its hand DOF and sign"),
+               "new": ("new", "#ff9a5a", "No previous component matches it (|cos| < 0.9): its hand DOF is "
+                       "assigned afresh by Eq. 4")}
 
     def __init__(self, parent=None):
         super().__init__(0, len(self.HEADERS), parent)
@@ -309,12 +315,13 @@ class ComponentTable(QTableWidget):
         for j in range(model.pca.k):
             values = [f"PC{j + 1}", f"{100 * model.pca.explained[j]:.1f} %", None,
                       f"{model.pca.w_min[j]:.3f}", f"{model.pca.w_max[j]:.3f}",
-                      f"{100 * np.linalg.norm(model.shifts[j]):.1f}"]
+                      f"{100 * np.linalg.norm(model.shifts[j]):.1f}", None]
             for column, text in enumerate(values):
                 if text is not None:
                     item = QTableWidgetItem(text)
                     item.setTextAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
                     self.setItem(j, column, item)
+            self._show_change(j, change_of(model.continuity, j), model.continuity)
             pinned = next((d for d, c in overrides.items() if c == j), None)
             combo = QComboBox()
             combo.addItem(f"auto: {model.assignment.dof_of(j) or '—'}", None)
@@ -327,6 +334,15 @@ class ComponentTable(QTableWidget):
             self.combos.append(combo)
         self.resizeColumnsToContents()
         self.selectRow(min(max(selected, 0), model.pca.k - 1))
+
+
+    def _show_change(self, j: int, change: str | None, cos) -> None:
+        text, colour, tip = self.CHANGES.get(change, ("", None, "Built without a previous build to compare with"))
+        item = QTableWidgetItem(text.format(cos=cos[j]) if cos is not None else text)
+        item.setToolTip(tip)
+        if colour:
+            item.setForeground(QColor(colour))
+        self.setItem(j, len(self.HEADERS) - 1, item)
 
 
 def link_selection(table: ComponentTable, preview: ComponentPreview) -> None:

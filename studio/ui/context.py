@@ -16,7 +16,8 @@ from studio.motion import bvh
 from studio.motion.motion import Motion
 from studio.project import Project, ProjectError, load_project, project_from_dict, project_to_dict, save_project
 from studio.project.autosave import discard_autosave
-from studio.project.build import BuiltProject
+from studio.project.build import BuiltProject, build_project
+from studio.project.controls_file import write_anchors
 from studio.project.commands import Command
 from studio.project.errors import UnrecordedEdit
 from studio.project.importing import project_character, relocated_paths
@@ -60,6 +61,7 @@ class ProjectContext(QObject):
         self.current_motion: str | None = None
         self.frame = 0
         self._character: Character | None = None
+        self._anchors: dict | None = None  # the last build's components, DOFs and signs (continuity.py)
         self._motions: dict[Path, tuple[float, Motion]] = {}
         self._positions: tuple = (None, None, None)
         self._rebuild_timer = QTimer(self, singleShot=True, interval=self.REBUILD_DELAY_MS)
@@ -85,10 +87,14 @@ class ProjectContext(QObject):
         self._rebuild_timer.stop()
         self.previews.clear()
         self.undo.clear()  # while the old project is open: its clean change is about it
+        if self.project is not None:
+            self.project.action_model_renamed.disconnect(self._on_model_renamed)
         self.project, self.built, self._character = project, None, None
+        self._anchors = None  # the next build reads the project's saved controls
         self.current_motion, self.frame = None, 0
         project.changed.connect(self._on_changed)
         project.motion_renamed.connect(self._on_renamed)
+        project.action_model_renamed.connect(self._on_model_renamed)
         if modified:
             self.undo.mark_modified()
         self.project_opened.emit()
@@ -103,6 +109,7 @@ class ProjectContext(QObject):
     def save(self) -> Path:
         """Write project.json (atomically) and drop the autosave; raises ProjectError."""
         file = save_project(self.project)
+        self._save_controls(self.project.folder)
         self.undo.set_clean()
         discard_autosave(self.project.folder)
         return file
@@ -119,8 +126,14 @@ class ProjectContext(QObject):
             self._set_paths(*old)
             project.folder = old_folder
             raise
+        self._save_controls(project.folder)
         self.undo.set_clean()
         return file
+
+    def _save_controls(self, folder: Path) -> None:
+        """The built models' hand controls beside project.json, so a reopened project keeps them."""
+        if self._anchors:
+            write_anchors(folder, self._anchors)
 
     def _set_paths(self, skeleton: str | None, paths: dict[str, str]) -> None:
         self._relocating = True
@@ -202,7 +215,7 @@ class ProjectContext(QObject):
         self._generation += 1
         future: Future = Future()
         try:
-            future.set_result(self.project.build())
+            future.set_result(build_project(self.project, anchors=self._anchors))
         except (ValueError, OSError) as error:
             future.set_exception(error)
         self._deliver(future, self._generation)
@@ -223,7 +236,7 @@ class ProjectContext(QObject):
         self._building = True
         self._generation += 1
         generation = self._generation
-        self._builder.submit(snapshot.build).add_done_callback(lambda f: self._build_done.emit(f, generation))
+        self._builder.submit(build_project, snapshot, None, self._anchors).add_done_callback(lambda f: self._build_done.emit(f, generation))
 
     def _on_build_done(self, future: Future, generation: int) -> None:
         """A background build finished (on this thread, through the queued signal)."""
@@ -243,6 +256,7 @@ class ProjectContext(QObject):
             raise error
         else:
             self.built = future.result()
+            self._anchors = self.built.anchors()  # what the next build keeps
             self.built_changed.emit()
 
     def _on_changed(self) -> None:
@@ -258,6 +272,10 @@ class ProjectContext(QObject):
     def _on_renamed(self, old: str, new: str) -> None:
         if self.current_motion == old:
             self.current_motion = new
+
+    def _on_model_renamed(self, old: str, new: str) -> None:
+        if self._anchors and old in self._anchors:
+            self._anchors[new] = self._anchors.pop(old)
 
 
 def _writer() -> str:
