@@ -131,3 +131,18 @@ def test_match_follows_the_cosine_threshold_and_the_orientation():
         assert index[0] == 2 and cos[0] == pytest.approx(-1.0)
         assert list(index[1:]) == ([0, 1] if matched else [-1, -1])
         assert np.abs(cos[1:]) == pytest.approx([np.cos(a)] * 2 if matched else [0.0, 0.0])
+
+
+def test_undoing_a_pin_gives_back_the_model_it_had(before):
+    project = load_project(DEMO)
+    displaced = before.pose.assignment.component["right_x"]
+    project.set_assignment(None, "right_y", displaced)  # right_y takes right_x's component
+    pinned = build_project(project, anchors=before.anchors())
+    assert pinned.pose.assignment.component["right_y"] == displaced
+    assert pinned.pose.assignment.component["right_x"] != displaced
+    project.set_assignment(None, "right_y", None)  # undo
+    earlier = {a.key: a for built in (before, pinned) for a in built.anchors().values()}
+    undone = build_project(project, anchors=pinned.anchors(), earlier=earlier)
+    assert _same(undone.pose, before.pose)
+    # from the last build alone right_y would stay where the pin put it
+    assert build_project(project, anchors=pinned.anchors()).pose.assignment != before.pose.assignment

@@ -25,16 +25,18 @@ SAME_COS = 1.0 - 1e-9
 
 @dataclass(frozen=True, eq=False)
 class Anchor:
-    """A built model's components (D, k) and per component its hand DOF (None: none) and sign."""
+    """A built model's components (D, k) and per component its hand DOF (None: none) and sign;
+    `key` names the inputs it was built from (examples, k, manual DOFs), "" where unknown."""
 
     components: np.ndarray
     dofs: tuple[str | None, ...]
     signs: tuple[float, ...]
+    key: str = ""
 
     @staticmethod
-    def of(pca: PCA, assignment: Assignment) -> "Anchor":
+    def of(pca: PCA, assignment: Assignment, key: str = "") -> "Anchor":
         dofs = tuple(assignment.dof_of(j) for j in range(pca.k))
-        return Anchor(pca.components.copy(), dofs, tuple(assignment.sign.get(d, 1.0) if d else 1.0 for d in dofs))
+        return Anchor(pca.components.copy(), dofs, tuple(assignment.sign.get(d, 1.0) if d else 1.0 for d in dofs), key)
 
 
 def match(old: np.ndarray, new: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -1,6 +1,7 @@
 """Build a project's models: character, feature space, pose model, action models, selection space."""
 from __future__ import annotations
 
+import hashlib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from functools import lru_cache
@@ -46,6 +47,7 @@ class BuiltProject:
     pose_examples: np.ndarray  # (N, D) feature vectors of the example poses
     round_trip_mm: dict[str, float]
     capture_fps: float  # the frame rate of the project's motions (their median), a take's default
+    keys: dict[str, str]  # per model (POSE_ANCHOR, action names): what it was built from (input_key)
 
     def action(self, name: str) -> ActionModel:
         return next(a for a in self.actions if a.name == name)
@@ -53,7 +55,7 @@ class BuiltProject:
     def anchors(self) -> dict[str, Anchor]:
         """Every model's components, DOFs and signs, to keep them in the next build (continuity.py)."""
         models = [(POSE_ANCHOR, self.pose)] + [(a.name, a) for a in self.actions]
-        return {name: Anchor.of(model.pca, model.assignment) for name, model in models}
+        return {name: Anchor.of(model.pca, model.assignment, self.keys[name]) for name, model in models}
 
     def controller(self) -> Controller:
         return Controller(self.pose, list(self.actions), self.selection, self.settings)
@@ -142,17 +144,33 @@ def _local(character: Character, motion: Motion, clip, frames: np.ndarray, start
     return (*frame.to_local(positions, world), local)
 
 
+def input_key(examples: list[np.ndarray], count: int, overrides: Mapping[str, int]) -> str:
+    """A digest of what a model is built from: its examples' feature vectors, its component count
+    and its manual DOFs."""
+    digest = hashlib.sha1(repr((count, sorted(overrides.items()))).encode())
+    for f in examples:
+        digest.update(np.ascontiguousarray(f).tobytes())
+    return digest.hexdigest()
+
+
 def build_project(project, progress: Callable[[float, str], None] | None = None,
-                  anchors: Mapping[str, Anchor] | None = None) -> BuiltProject:
+                  anchors: Mapping[str, Anchor] | None = None,
+                  earlier: Mapping[str, Anchor] | None = None) -> BuiltProject:
     """Build every model of `project`; a model that cannot be built raises ModelError naming it.
 
     The reference rotations of the feature space are fitted to the pose model's examples alone, so
     an edit of an action model or a trim never moves the pose model, nor one action model another.
     `anchors` (`BuiltProject.anchors` of the previous build; else the project's saved controls
-    file, controls_file.py) keep each continuing component's orientation, hand DOF and sign."""
+    file, controls_file.py) keep each continuing component's orientation, hand DOF and sign.
+    `earlier` (Anchor.key -> Anchor, of this session's builds) wins where a model's inputs are
+    those of an earlier build: undoing an edit gives back the very model it had."""
     report = progress or (lambda fraction, message: None)
     if anchors is None:
         anchors = read_anchors(project.folder) if project.folder is not None else {}
+    earlier = earlier or {}
+
+    def anchor(name: str, key: str) -> Anchor | None:
+        return earlier.get(key) or anchors.get(name)
     motions = _Motions(project)
     report(0.0, "loading the character")
     character = project_character(project)
@@ -184,8 +202,9 @@ def build_project(project, progress: Callable[[float, str], None] | None = None,
 
     report(0.3, "building the pose model")
     pose_features = features.encode(pose_positions, pose_world, pose_local)
-    pose = build_pose_model(features, pose_features, project.pose_model.k, project.pose_model.assignment,
-                            anchors.get(POSE_ANCHOR))
+    spec = project.pose_model
+    keys = {POSE_ANCHOR: input_key([pose_features], spec.k, spec.assignment)}
+    pose = build_pose_model(features, pose_features, spec.k, spec.assignment, anchor(POSE_ANCHOR, keys[POSE_ANCHOR]))
     round_trip = {"pose model": _round_trip_mm(features, pose_features, pose_positions)}
 
     actions = []
@@ -202,9 +221,12 @@ def build_project(project, progress: Callable[[float, str], None] | None = None,
                 _ground(p[0, features.pelvis]), _ground(p[-1, features.pelvis]),
                 _turn(facing_yaw(character, p[0]), facing_yaw(character, p[-1])),
             ))
+        key = input_key([e.features for e in examples] + [np.array([e.key for e in examples])], spec.components,
+                        spec.assignment)
+        keys[spec.name] = key
         actions.append(build_action_model(
             spec.name, features, examples, spec.components, spec.no_return, spec.moves_body, spec.assignment,
-            anchors.get(spec.name)))
+            anchor(spec.name, key)))
         round_trip[spec.name] = max(errors)
 
     radii = [None if spec.radius == "auto" else float(spec.radius) for spec in project.action_models]
@@ -216,7 +238,7 @@ def build_project(project, progress: Callable[[float, str], None] | None = None,
     calibration = Calibration.from_dict(perf.calibration)
     report(1.0, "built")
     return BuiltProject(character, features, pose, tuple(actions), selection, settings, input_settings,
-                        calibration, pose_features, round_trip, capture_fps(frame_times))
+                        calibration, pose_features, round_trip, capture_fps(frame_times), keys)
 
 
 def capture_fps(frame_times: list[float]) -> float:

@@ -62,6 +62,7 @@ class ProjectContext(QObject):
         self.frame = 0
         self._character: Character | None = None
         self._anchors: dict | None = None  # the last build's components, DOFs and signs (continuity.py)
+        self._earlier: dict = {}  # every anchor this session built, by its inputs' key: undo restores
         self._motions: dict[Path, tuple[float, Motion]] = {}
         self._positions: tuple = (None, None, None)
         self._rebuild_timer = QTimer(self, singleShot=True, interval=self.REBUILD_DELAY_MS)
@@ -90,7 +91,7 @@ class ProjectContext(QObject):
         if self.project is not None:
             self.project.action_model_renamed.disconnect(self._on_model_renamed)
         self.project, self.built, self._character = project, None, None
-        self._anchors = None  # the next build reads the project's saved controls
+        self._anchors, self._earlier = None, {}  # the next build reads the project's saved controls
         self.current_motion, self.frame = None, 0
         project.changed.connect(self._on_changed)
         project.motion_renamed.connect(self._on_renamed)
@@ -215,7 +216,7 @@ class ProjectContext(QObject):
         self._generation += 1
         future: Future = Future()
         try:
-            future.set_result(build_project(self.project, anchors=self._anchors))
+            future.set_result(build_project(self.project, None, self._anchors, self._earlier))
         except (ValueError, OSError) as error:
             future.set_exception(error)
         self._deliver(future, self._generation)
@@ -236,7 +237,7 @@ class ProjectContext(QObject):
         self._building = True
         self._generation += 1
         generation = self._generation
-        self._builder.submit(build_project, snapshot, None, self._anchors).add_done_callback(lambda f: self._build_done.emit(f, generation))
+        self._builder.submit(build_project, snapshot, None, self._anchors, dict(self._earlier)).add_done_callback(lambda f: self._build_done.emit(f, generation))
 
     def _on_build_done(self, future: Future, generation: int) -> None:
         """A background build finished (on this thread, through the queued signal)."""
@@ -257,6 +258,7 @@ class ProjectContext(QObject):
         else:
             self.built = future.result()
             self._anchors = self.built.anchors()  # what the next build keeps
+            self._earlier.update((a.key, a) for a in self._anchors.values())
             self.built_changed.emit()
 
     def _on_changed(self) -> None:
