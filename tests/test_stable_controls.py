@@ -11,7 +11,7 @@ import pytest
 from studio.model.continuity import MATCH_COS, change_of, match
 from studio.project import ActionModelSpec, load_project, save_project
 from studio.project.build import build_project
-from studio.project.controls_file import FILE, read_anchors, write_anchors
+from studio.project.controls_file import FILE, read_anchors, save_controls
 
 DEMO = Path(__file__).resolve().parents[1] / "projects" / "demo"
 GUARD_JAB = 13  # the demo's pose example whose removal re-maps four DOFs under a fresh Eq. 4
@@ -39,6 +39,7 @@ def test_adding_an_action_model_leaves_every_model_exactly_as_it_was(before):
         after = build_project(project, anchors=anchors)
         assert all(_same(a, b) for a, b in zip(_models(before), _models(after)))
     assert after.action("jab again").assignment.component  # and the new model has its fingers
+    assert not after.carried  # nothing a build from scratch would not give: no controls.json to save
 
 
 def test_trimming_one_motion_changes_only_the_model_that_uses_it(before):
@@ -76,6 +77,7 @@ def test_removing_a_pose_example_keeps_every_continuing_components_dof_and_sign(
         a, b = before.pose.shifts[c_old], new.shifts[c_new]
         assert a @ b > 0.8 * np.linalg.norm(a) * np.linalg.norm(b)
     assert [change_of(new.continuity, j) for j in range(new.k)] == ["changed"] * 6
+    assert kept.carried and not fresh.carried
 
 
 def test_a_new_component_gets_a_free_dof_by_eq4_and_the_others_stay(before):
@@ -108,10 +110,12 @@ def test_a_saved_project_reopens_with_the_controls_it_had(before, tmp_path):
     project.remove_pose_example(GUARD_JAB)
     kept = build_project(project, anchors=before.anchors())
     save_project(project)
-    write_anchors(folder, kept.anchors())
+    assert save_controls(folder, kept.carried, kept.anchors()) == folder / FILE
     reopened = load_project(folder).build()  # reads controls.json
     assert all(_same(a, b) for a, b in zip(_models(kept), _models(reopened)))
     assert reopened.pose.assignment != build_project(load_project(folder), anchors={}).pose.assignment
+    save_controls(folder, False, kept.anchors())  # nothing carried: no side file
+    assert not (folder / FILE).exists()
     (folder / FILE).write_text("{not json")  # a damaged side file only loses the anchors
     assert read_anchors(folder) == {}
     data = json.loads(json.dumps({"controls_version": 99}))

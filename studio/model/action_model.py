@@ -69,6 +69,7 @@ class ActionModel:
     no_return: float
     moves_body: bool
     continuity: np.ndarray | None = None  # (n',) |cos| with the previous build's components (continuity.py)
+    carried: bool = False  # it differs from a build without that anchor
 
     @property
     def n_phi(self) -> int:
@@ -131,11 +132,13 @@ def build_action_model(
     t_key = float(np.mean([e.key / (len(e.features) - 1) for e in examples]))
     t_key = min(max(t_key, 1e-3), 1 - 1e-3)
     keys = np.stack([e.features[e.key] for e in examples])
-    pca, kept, continuity = continue_from(fit_pca(keys, n_phi, f"action model {name!r}"), anchor)
+    pca, kept = continue_from(fit_pca(keys, n_phi, f"action model {name!r}"), anchor)
     weights = pca.project(keys)
     augmented = np.vstack([weights.T, np.ones(len(examples))])
     shifts = com_shifts(pca, com_of_features(features))
+    assignment = assign(shifts, (), ACTION_DOFS, overrides, kept.kept)
+    fresh = assign(shifts * kept.flips[:, None], (), ACTION_DOFS, overrides)
     return ActionModel(
         name, features, tuple(examples), t_key, pca, np.linalg.pinv(augmented), shifts,
-        assign(shifts, (), ACTION_DOFS, overrides, kept), float(no_return), moves_body, continuity,
+        assignment, float(no_return), moves_body, kept.cos, kept.differs(assignment, fresh),
     )

@@ -51,16 +51,30 @@ def match(old: np.ndarray, new: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.where(matched, best, -1), np.where(matched, value, 0.0)
 
 
-def continue_from(pca: PCA, anchor: Anchor | None) -> tuple[PCA, dict[str, tuple[int, float]], np.ndarray | None]:
-    """`pca` oriented like the anchor's matching components; the kept assignment (DOF ->
-    (component, sign)); |cos| (k,) of each component with its match (0: a new component), None
-    without an anchor."""
+@dataclass(frozen=True)
+class Continuation:
+    """What a model keeps of its anchor: `flips` (k,) -1 where its component was negated to keep
+    the old orientation; `kept` DOF -> (component, sign); `cos` (k,) |cos| of each component with
+    its match (0: a new one), None without an anchor."""
+
+    flips: np.ndarray
+    kept: dict[str, tuple[int, float]]
+    cos: np.ndarray | None
+
+    def differs(self, assignment: Assignment, fresh: Assignment) -> bool:
+        """True where the model is not what a build without the anchor gives (a negated
+        component, or another DOF or sign than `fresh`, Eq. 4's): only then is it worth saving."""
+        return bool((self.flips < 0).any()) or assignment != fresh
+
+
+def continue_from(pca: PCA, anchor: Anchor | None) -> tuple[PCA, Continuation]:
+    """`pca` oriented like the anchor's matching components, and what it keeps of the anchor."""
     if anchor is None:
-        return pca, {}, None
+        return pca, Continuation(np.ones(pca.k), {}, None)
     index, cos = match(anchor.components, pca.components)
-    pca = pca.flipped(np.where(cos < 0, -1.0, 1.0))
+    flips = np.where(cos < 0, -1.0, 1.0)
     kept = {anchor.dofs[i]: (j, anchor.signs[i]) for j, i in enumerate(index) if i >= 0 and anchor.dofs[i]}
-    return pca, kept, np.abs(cos)
+    return pca.flipped(flips), Continuation(flips, kept, np.abs(cos))
 
 
 def change_of(cos: np.ndarray | None, j: int) -> str | None:

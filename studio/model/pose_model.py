@@ -17,13 +17,14 @@ from .pca import PCA, fit_pca
 class PoseModel:
     """θ (k,) in [-1, 1] -> pose. `shifts` (k, 3) is each component's ΔC (Eq. 4) in metres;
     `continuity` (k,) each component's |cos| with the previous build's (continuity.py; None:
-    built without one)."""
+    built without one); `carried`: it differs from a build without that anchor."""
 
     features: FeatureSpace
     pca: PCA
     shifts: np.ndarray
     assignment: Assignment
     continuity: np.ndarray | None = None
+    carried: bool = False
 
     @property
     def k(self) -> int:
@@ -49,6 +50,8 @@ def build_pose_model(
 ) -> PoseModel:
     """PCA (Eq. 1) over (N, D) example feature vectors, components assigned by Eq. 4; with the
     previous build's `anchor`, continuing components keep their orientation, DOF and sign."""
-    pca, kept, continuity = continue_from(fit_pca(examples, k, "pose model"), anchor)
+    pca, kept = continue_from(fit_pca(examples, k, "pose model"), anchor)
     shifts = com_shifts(pca, com_of_features(features))
-    return PoseModel(features, pca, shifts, assign(shifts, POSE_AXES, POSE_FINGERS, overrides, kept), continuity)
+    assignment = assign(shifts, POSE_AXES, POSE_FINGERS, overrides, kept.kept)
+    fresh = assign(shifts * kept.flips[:, None], POSE_AXES, POSE_FINGERS, overrides)
+    return PoseModel(features, pca, shifts, assignment, kept.cos, kept.differs(assignment, fresh))

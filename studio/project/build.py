@@ -52,6 +52,11 @@ class BuiltProject:
     def action(self, name: str) -> ActionModel:
         return next(a for a in self.actions if a.name == name)
 
+    @property
+    def carried(self) -> bool:
+        """Whether some model keeps components, DOFs or signs a build from scratch would not give."""
+        return self.pose.carried or any(a.carried for a in self.actions)
+
     def anchors(self) -> dict[str, Anchor]:
         """Every model's components, DOFs and signs, to keep them in the next build (continuity.py)."""
         models = [(POSE_ANCHOR, self.pose)] + [(a.name, a) for a in self.actions]

@@ -2,8 +2,10 @@
 
 Derived, like a cache: every model's components with the hand DOF and sign of each
 (`continuity.Anchor`), written when the project is saved and read by the first build after it is
-opened, so that a reopened project keeps the mapping the performer learned (continuity.py). A
-missing or unreadable file only means the components are assigned afresh by Eq. 4 (METHOD §5).
+opened, so that a reopened project keeps the mapping the performer learned (continuity.py). Only
+a build that kept something a build from scratch would not give needs it; otherwise there is no
+file. A missing or unreadable file only means the components are assigned afresh by Eq. 4
+(METHOD §5).
 """
 from __future__ import annotations
 
@@ -19,6 +21,15 @@ from .atomic import atomic_write
 
 FILE = "controls.json"
 VERSION = 1
+
+
+def save_controls(folder: str | Path, carried: bool, anchors: Mapping[str, Anchor]) -> Path | None:
+    """Beside project.json: the built models' `anchors` where the build `carried` something
+    (`BuiltProject.carried`), else no file."""
+    if carried:
+        return write_anchors(folder, anchors)
+    (Path(folder) / FILE).unlink(missing_ok=True)
+    return None
 
 
 def write_anchors(folder: str | Path, anchors: Mapping[str, Anchor]) -> Path:

@@ -17,7 +17,7 @@ from studio.motion.motion import Motion
 from studio.project import Project, ProjectError, load_project, project_from_dict, project_to_dict, save_project
 from studio.project.autosave import discard_autosave
 from studio.project.build import BuiltProject, build_project
-from studio.project.controls_file import write_anchors
+from studio.project.controls_file import save_controls
 from studio.project.commands import Command
 from studio.project.errors import UnrecordedEdit
 from studio.project.importing import project_character, relocated_paths
@@ -133,8 +133,8 @@ class ProjectContext(QObject):
 
     def _save_controls(self, folder: Path) -> None:
         """The built models' hand controls beside project.json, so a reopened project keeps them."""
-        if self._anchors:
-            write_anchors(folder, self._anchors)
+        if self.built is not None:
+            save_controls(folder, self.built.carried, self._anchors)
 
     def _set_paths(self, skeleton: str | None, paths: dict[str, str]) -> None:
         self._relocating = True
@@ -237,7 +237,8 @@ class ProjectContext(QObject):
         self._building = True
         self._generation += 1
         generation = self._generation
-        self._builder.submit(build_project, snapshot, None, self._anchors, dict(self._earlier)).add_done_callback(lambda f: self._build_done.emit(f, generation))
+        future = self._builder.submit(build_project, snapshot, None, self._anchors, dict(self._earlier))
+        future.add_done_callback(lambda f: self._build_done.emit(f, generation))
 
     def _on_build_done(self, future: Future, generation: int) -> None:
         """A background build finished (on this thread, through the queued signal)."""
