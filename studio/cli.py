@@ -22,6 +22,12 @@ def _inspect(args: argparse.Namespace) -> int:
     return run(args.file, as_json=args.json)
 
 
+def _propose(args: argparse.Namespace) -> int:
+    from studio.propose import run
+
+    return run(args.files, as_json=args.json)
+
+
 def _build(args: argparse.Namespace) -> int:
     from studio.batch import build
 
@@ -55,6 +61,11 @@ def _parser() -> argparse.ArgumentParser:
     inspect.add_argument("file", type=Path)
     inspect.add_argument("--json", action="store_true", help="print JSON instead of text")
     inspect.set_defaults(func=_inspect)
+    propose = sub.add_parser("propose", help="propose the examples, key poses, base feet, orientations and "
+                             "time of no return of motion files")
+    propose.add_argument("files", nargs="+", type=Path, metavar="FILE.bvh")
+    propose.add_argument("--json", action="store_true", help="print JSON instead of text")
+    propose.set_defaults(func=_propose)
     build = sub.add_parser("build", help="build every model of a project and report on it")
     build.add_argument("project", type=Path)
     build.add_argument("--json", action="store_true", help="print JSON instead of text")

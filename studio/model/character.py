@@ -9,8 +9,9 @@ from scipy.spatial.transform import Rotation
 
 from studio.motion.kinematics import forward_kinematics
 from studio.motion.motion import Motion
-from studio.motion.roles import JointRoles
+from studio.motion.roles import JointRoles, detect_roles
 from studio.motion.skeleton import Skeleton
+from studio.motion.units import estimate_scale
 
 UP = np.array([0.0, 1.0, 0.0])
 
@@ -92,3 +93,14 @@ def local_frame(
     ankle = positions[character.roles["ankle_l" if base_foot == "left" else "ankle_r"]]
     yaw = facing_yaw(character, positions) if yaw_deg is None else np.radians(yaw_deg)
     return LocalFrame(origin=np.array([ankle[0], 0.0, ankle[2]]), yaw=float(yaw))
+
+
+def character_of(motion: Motion, sample_frames: int = 24) -> Character:
+    """The character of a motion file outside any project: joint roles detected (left and right
+    from `sample_frames` evenly spread frames where the names do not tell) and the scale estimated
+    from the legs. Raises RoleError when the roles are not found."""
+    frames = np.linspace(0, motion.num_frames - 1, min(sample_frames, motion.num_frames)).round().astype(int)
+    sample = Motion(motion.skeleton, motion.translations[frames], motion.euler[frames], motion.frame_time)
+    positions = sample.global_positions() if motion.num_frames else None
+    roles = detect_roles(motion.skeleton, positions=positions)
+    return Character(motion.skeleton, roles, estimate_scale(motion.skeleton, roles).metres_per_unit)

@@ -1,0 +1,131 @@
+"""The mark proposer on real Bandai takes: a punch take's strikes, a kick's key pose, a walk's cycles
+and base foot, a wave's late time of no return; checked against the demo artist's marks and against
+the body's own geometry at the proposed frames."""
+import numpy as np
+import pytest
+
+from studio.model.character import character_of
+from studio.model.proposals import model_no_return, propose
+from studio.model.tracks import Tracks, angle_between
+from studio.motion import bvh
+from studio.motion.motion import Motion
+
+
+def _load(data_dir, rel):
+    motion = bvh.load(data_dir / "bandai" / rel)
+    return motion, character_of(motion)
+
+
+@pytest.fixture(scope="module")
+def jabs(data_dir):
+    motion, character = _load(data_dir, "punch/dataset-1_punch_normal_001.bvh")
+    return motion, character, propose(character, motion)
+
+
+def test_punch_take_splits_into_its_five_jabs(jabs):
+    motion, character, proposal = jabs
+    assert proposal.kind.value == "reach" and proposal.effector == "left hand"
+    trims = [e.trim.value for e in proposal.examples]
+    assert len(trims) == 5
+    demo = [(11, 52), (52, 94), (94, 137), (137, 180)]  # projects/demo's jab_1..4
+    for (a, b), (c, d) in zip(trims, demo):
+        assert (min(b, d) - max(a, c)) / max(b - a, d - c) >= 0.8
+    assert all(b1 <= a2 for (_, b1), (a2, _) in zip(trims, trims[1:]))  # in order, not overlapping
+
+
+def test_jab_keys_are_full_extensions_and_the_back_foot_is_the_base(jabs):
+    motion, character, proposal = jabs
+    tracks = Tracks.of(character, motion)
+    arm = np.linalg.norm(tracks.joint("hand_l") - tracks.joint("upper_arm_l"), axis=1)
+    keys = [e.key_frame.value for e in proposal.examples]
+    assert np.abs(np.array(keys[:4]) - [30, 71, 114, 156]).max() <= 3
+    assert arm[keys].min() >= 0.97 * arm.max()  # the arm is straight at every proposed key
+    assert {e.base_foot.value for e in proposal.examples} == {"right"}  # the left foot steps in with each jab
+    for e in proposal.examples:
+        assert abs(e.orientation.value) <= 10  # the fist goes to +Z (the hips point 71-79° away)
+        assert e.key_frame.reason and 0 < e.key_frame.confidence <= 1
+
+
+def test_kick_key_is_the_foot_at_its_highest(data_dir):
+    motion, character = _load(data_dir, "kick/dataset-1_kick_normal_001.bvh")
+    proposal = propose(character, motion)
+    assert proposal.kind.value == "kick" and proposal.effector == "right foot"
+    keys = [e.key_frame.value for e in proposal.examples]
+    assert np.abs(np.array(keys) - [60, 194, 326]).max() <= 3
+    ankle = Tracks.of(character, motion).joint("ankle_r")[:, 1]
+    assert ankle[keys].min() > 0.9  # m above the floor
+    assert [e.base_foot.value for e in proposal.examples] == ["left"] * 3
+    assert all(e.moves_body for e in proposal.examples)  # the spin lands the body elsewhere
+    assert "lifted" in proposal.examples[0].base_foot.reason
+
+
+def test_walk_cycles_start_on_the_planted_left_foot(data_dir):
+    motion, character = _load(data_dir, "walk/dataset-1_walk_normal_001.bvh")
+    proposal = propose(character, motion)
+    assert proposal.kind.value == "gait" and proposal.moves_body
+    tracks = Tracks.of(character, motion)
+    cycles = [e.trim.value for e in proposal.examples]
+    assert len(cycles) == 5 and all(30 <= b - a <= 36 for a, b in cycles)  # 1.1 s strides at 30 fps
+    assert all(b == c for (_, b), (c, _) in zip(cycles, cycles[1:]))  # consecutive cycles join
+    for e in proposal.examples:
+        start, stop = e.trim.value
+        assert e.base_foot.value == "left" and tracks.on_ground("l")[start]
+        feet = tracks.foot("l") - tracks.foot("r")
+        key = e.key_frame.value
+        assert feet[key, 2] == pytest.approx(np.max(feet[start:stop, 2]), abs=0.03)  # left foot farthest ahead
+        assert abs(e.orientation.value) <= 10  # the take walks along +Z
+    second = proposal.examples[1]
+    assert second.trim.value == (52, 84) and abs(second.key_frame.value - 76) <= 3  # projects/demo's walk_normal
+
+
+def test_walking_backward_faces_away_from_the_travel(data_dir):
+    motion, character = _load(data_dir, "step/dataset-1_walk-back_active_001.bvh")
+    proposal = propose(character, motion)
+    tracks = Tracks.of(character, motion)
+    travel = tracks.joint("pelvis")[-1] - tracks.joint("pelvis")[0]
+    assert np.degrees(np.arctan2(travel[0], travel[2])) == pytest.approx(180, abs=3)
+    assert all(abs(e.orientation.value) <= 15 for e in proposal.examples)
+    assert "backward" in proposal.examples[0].orientation.reason
+
+
+def test_turn_is_one_example_holding_the_turn(data_dir):
+    motion, character = _load(data_dir, "turn/dataset-2_walk-turn-left_normal_002.bvh")
+    proposal = propose(character, motion)
+    [turn] = proposal.examples
+    start, stop = turn.trim.value
+    facing = np.unwrap(Tracks.of(character, motion).facing)
+    assert np.degrees(facing[stop - 1] - facing[start]) >= 75  # most of the 90° turn is inside
+
+
+def test_wave_is_one_example_with_a_late_no_return(data_dir):
+    examples = []
+    for n in (1, 2):
+        motion, character = _load(data_dir, f"wave/dataset-2_wave-right-hand_normal_00{n}.bvh")
+        proposal = propose(character, motion)
+        assert proposal.kind.value == "raise" and len(proposal.examples) == 1
+        examples += proposal.examples
+    assert model_no_return(examples).value >= 0.8  # the hand comes down only at the end
+
+
+def test_no_return_of_jabs_follows_the_key(jabs):
+    no_return = model_no_return(jabs[2].examples)
+    assert 0.45 <= no_return.value <= 0.7 and "heads back" in no_return.reason
+
+
+def test_marks_keep_their_time_at_half_the_frame_rate(data_dir, jabs):
+    motion, character, proposal = jabs
+    half = Motion(motion.skeleton, motion.translations[::2], motion.euler[::2], 2 * motion.frame_time)
+    halved = propose(character, half)
+    assert len(halved.examples) == len(proposal.examples)
+    for a, b in zip(halved.examples, proposal.examples):
+        assert abs(2 * a.key_frame.value - b.key_frame.value) <= 2
+        assert a.base_foot.value == b.base_foot.value
+        assert np.degrees(angle_between(np.radians(a.orientation.value), np.radians(b.orientation.value))) <= 10
+
+
+def test_a_still_stretch_proposes_nothing(data_dir):
+    motion, character = _load(data_dir, "pose/dataset-1_bow_active_001.bvh")
+    held = motion.slice(42, 68)  # the bow held at its bottom
+    proposal = propose(character, held)
+    assert proposal.kind.value == "still" and proposal.examples == ()
+    assert propose(character, motion.slice(0, 2)).examples == ()
