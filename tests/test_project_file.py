@@ -124,7 +124,7 @@ BAD_FIELDS = [
     ("motions[0].trimm", [0, 1], "unknown field, expected one of base_foot, id, key_frame, label, notes, "
      "orientation, path, trim"),
     ("motions[0].path", "/tmp/x.bvh", 'expected a path relative to the project folder, found "/tmp/x.bvh"'),
-    ("motions[0].label", 3, "expected a string, found 3"),
+    ("motions[0].label", 3, "expected a string of Unicode text, found 3"),
     ("motions", {}, "expected a list of items, found {}"),
     ("pose_model.k", 9, "expected an integer in [1, 8], found 9"),
     ("pose_model.k", True, "expected an integer in [1, 8], found true"),

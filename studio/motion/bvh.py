@@ -265,14 +265,31 @@ def _ends_with_line_break(path) -> bool:
         return f.read(1) in (b"\n", b"\r")
 
 
+def _open(path: Path):
+    try:
+        return open(path, encoding="utf-8-sig", newline=None)
+    except (OSError, ValueError) as exc:
+        raise BVHError(path, None, f"cannot open: {getattr(exc, 'strerror', None) or exc}") from None
+
+
+def frame_count(path: str | os.PathLike) -> int:
+    """How many frames `load` reads from the file: its non-blank lines after the MOTION header, not
+    parsed (a quick check of marks against a motion's length). BVHError where the header is bad."""
+    path = Path(path)
+    with _open(path) as stream:
+        header = _Header(path, stream)
+        try:
+            _read_hierarchy(header)
+            _read_motion_header(header)
+            return sum(1 for line in stream if not line.isspace())
+        except UnicodeDecodeError:
+            raise _not_utf8(path) from None
+
+
 def load(path: str | os.PathLike) -> Motion:
     """Read a BVH file into a `Motion`; raises `BVHError` for any file it cannot read."""
     path = Path(path)
-    try:
-        stream = open(path, encoding="utf-8-sig", newline=None)
-    except (OSError, ValueError) as exc:
-        raise BVHError(path, None, f"cannot open: {getattr(exc, 'strerror', None) or exc}") from None
-    with stream:
+    with _open(path) as stream:
         header = _Header(path, stream)
         try:
             skeleton = _read_hierarchy(header)

@@ -5,14 +5,11 @@ than project.json on opening, the editor offers to recover it.
 """
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 from .atomic import atomic_write
-from .errors import ProjectError
 from .project import Project
-from .references import check_files
-from .store import dumps, project_file, project_from_dict, project_to_dict
+from .store import dumps, project_file, project_to_dict, read_project_file
 
 SUFFIX = ".autosave"
 
@@ -43,18 +40,7 @@ def newer_autosave(folder: str | Path) -> Path | None:
 
 def load_autosave(folder: str | Path) -> Project:
     """The document in the side file, with its folder set; `ProjectError` naming the side file."""
-    side = autosave_file(folder)
-    try:
-        project = project_from_dict(json.loads(side.read_text(encoding="utf-8")))
-        check_files(project, side.parent.absolute())
-    except OSError as error:
-        raise ProjectError(f"cannot read: {error.strerror}", file=side) from None
-    except json.JSONDecodeError as error:
-        raise ProjectError(f"not valid JSON: {error.msg} (line {error.lineno})", file=side) from None
-    except ProjectError as error:
-        raise error.in_file(side) from None
-    project.folder = side.parent.absolute()
-    return project
+    return read_project_file(autosave_file(folder))
 
 
 def discard_autosave(folder: str | Path) -> None:

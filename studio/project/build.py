@@ -27,6 +27,7 @@ from studio.runtime.hand_driver import HandDriver
 from studio.runtime.pipeline import InputSettings
 
 from .controls_file import read_anchors
+from .references import check_trim
 
 POSE_ANCHOR = "pose model"
 """The pose model's key among the anchors (the action models go by their names)."""
@@ -182,10 +183,11 @@ def build_project(project, progress: Callable[[float, str], None] | None = None,
     if character is None:
         raise ModelError("the project has no skeleton and no motions")
     frame_times = []
-    for clip in project.motions:
+    for i, clip in enumerate(project.motions):
         motion = motions(clip.id)
         if not motion.skeleton.same_layout(character.skeleton):
             raise ModelError(f"motion {clip.id!r}: its skeleton differs from the character's")
+        check_trim(clip, motion.num_frames, f"motions[{i}].trim")  # the file may have changed since loading
         frame_times.append(motion.frame_time)
 
     pose_samples = []

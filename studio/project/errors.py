@@ -12,14 +12,19 @@ class ProjectError(ValueError):
     """
 
     def __init__(self, reason: str, *, field: str = "", file: str | Path | None = None) -> None:
-        self.reason = reason
-        self.field = field
+        self.reason = _printable(reason)
+        self.field = _printable(field)
         self.file = None if file is None else str(file)
-        super().__init__(": ".join(part for part in (self.file, field, reason) if part))
+        super().__init__(": ".join(part for part in (self.file, self.field, self.reason) if part))
 
     def in_file(self, file: str | Path) -> ProjectError:
         """The same error, told about the file it came from."""
         return ProjectError(self.reason, field=self.field, file=file)
+
+
+def _printable(text: str) -> str:
+    """``text`` with lone surrogates (from a file's "\\ud800") escaped, so the message can be printed."""
+    return text.encode("utf-8", "backslashreplace").decode("utf-8")
 
 
 class UnrecordedEdit(UserWarning):

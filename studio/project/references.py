@@ -3,8 +3,11 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping
+from functools import lru_cache
 from pathlib import Path
 from typing import TYPE_CHECKING
+
+from studio.motion.bvh import BVHError, frame_count
 
 from .errors import ProjectError
 from .values import describe
@@ -60,12 +63,37 @@ def resolve(folder: Path, relative: str) -> Path:
 
 
 def check_files(project: Project, folder: Path) -> None:
-    """Raise `ProjectError` where the skeleton or a motion file is missing under ``folder``."""
+    """Raise `ProjectError` where the skeleton or a motion file is missing under ``folder``, or a
+    motion's trim runs past its file's last frame (a file whose header cannot be read is left to
+    the build to report)."""
     paths = [("character.skeleton", project.character.skeleton)]
     paths += [(f"motions[{i}].path", clip.path) for i, clip in enumerate(project.motions)]
     for at, path in paths:
         if path is not None and not resolve(folder, path).is_file():
             raise ProjectError(f"file not found: {resolve(folder, path)}", field=at)
+    for i, clip in enumerate(project.motions):
+        path = resolve(folder, clip.path)
+        stat = path.stat()
+        try:
+            frames = _frame_count(str(path), stat.st_mtime_ns, stat.st_size)
+        except BVHError:
+            continue
+        check_trim(clip, frames, f"motions[{i}].trim")
+
+
+def check_trim(clip: MotionClip, frames: int, at: str) -> None:
+    """Raise `ProjectError` when ``clip``'s trim runs past the ``frames`` frames of its motion (its
+    key frame and pose examples lie inside the trim, so they are then inside the motion too)."""
+    start, stop = clip.trim
+    if stop > frames:
+        raise ProjectError(f"expected [start, stop) with stop <= {frames}, the frames of {clip.path}, "
+                           f"found [{start}, {stop})", field=at)
+
+
+@lru_cache(maxsize=256)
+def _frame_count(path: str, mtime_ns: int, size: int) -> int:
+    """A BVH file's frame count, read once per version of the file."""
+    return frame_count(path)
 
 
 def _unique(items: list, key: str, at: str) -> dict:

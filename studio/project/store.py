@@ -1,7 +1,9 @@
 """project.json on disk: load through migration and validation, save atomically in a diff-friendly layout."""
 from __future__ import annotations
 
+import codecs
 import json
+import re
 from pathlib import Path
 from typing import Any
 
@@ -11,9 +13,11 @@ from .errors import ProjectError
 from .parts import parse
 from .project import Project
 from .references import check_consistency, check_files
+from .values import MAX_DEPTH, check_nesting, read_integer
 
 PROJECT_FILE = "project.json"
 _INLINE_WIDTH = 80
+_BRACKETS = re.compile(r'"(?:[^"\\]|\\.)*"|[\[\]{}]')  # strings (skipped) and brackets
 
 
 def project_file(path: str | Path) -> Path:
@@ -37,23 +41,55 @@ def project_to_dict(project: Project) -> dict[str, Any]:
 
 def load_project(path: str | Path) -> Project:
     """Read a project folder (or its project.json). Raises `ProjectError` naming the file and field."""
-    file = project_file(path)
-    try:
-        text = file.read_text(encoding="utf-8")
-    except OSError as error:
-        raise ProjectError(f"cannot read: {error.strerror}", file=file) from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as error:
-        raise ProjectError(f"not valid JSON: {error.msg} (line {error.lineno}, column {error.colno})", file=file) from None
+    return read_project_file(project_file(path))
+
+
+def read_project_file(file: Path) -> Project:
+    """The project in ``file`` (a project.json or its autosave), its folder set to the file's. Any
+    unreadable file raises `ProjectError` naming the file, and the field or line."""
     folder = file.parent.absolute()
     try:
+        data = read_json(file)
+        check_nesting(data, "")
         project = project_from_dict(data)
         check_files(project, folder)
     except ProjectError as error:
         raise error.in_file(file) from None
     project.folder = folder
     return project
+
+
+def read_json(file: Path) -> Any:
+    """The JSON data of a UTF-8 file (a BOM is skipped), integers past MAX_DIGITS digits left as
+    `values.LongInteger`s; `ProjectError` for a file that cannot be read or decoded."""
+    try:
+        raw = file.read_bytes()
+    except OSError as error:
+        raise ProjectError(f"cannot read: {error.strerror}") from None
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as error:
+        line = raw.count(b"\n", 0, error.start) + 1
+        utf16 = raw.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE))
+        what = "UTF-16 text (save it as UTF-8)" if utf16 else f"UTF-8 text (byte {raw[error.start]:#04x})"
+        raise ProjectError(f"not {what} (line {line})") from None
+    try:
+        return json.loads(text, parse_int=read_integer)
+    except json.JSONDecodeError as error:
+        raise ProjectError(f"not valid JSON: {error.msg} (line {error.lineno}, column {error.colno})") from None
+    except RecursionError:
+        raise ProjectError(f"not readable: nested deeper than {MAX_DEPTH} lists and objects"
+                           f" (line {_line_too_deep(text)})") from None
+
+
+def _line_too_deep(text: str) -> int:
+    """The line where brackets outside strings first nest deeper than MAX_DEPTH."""
+    depth = 0
+    for match in _BRACKETS.finditer(text):
+        depth += {"[": 1, "{": 1, "]": -1, "}": -1}.get(match[0], 0)
+        if depth > MAX_DEPTH:
+            return text.count("\n", 0, match.start()) + 1
+    return 1
 
 
 def save_project(project: Project, path: str | Path | None = None) -> Path:

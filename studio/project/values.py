@@ -35,6 +35,28 @@ def sub(at: str, key: str) -> str:
     return f"{at}.{key}" if at else key
 
 
+MAX_DIGITS = 100
+"""Digits of the longest integer a project file may hold (int() refuses past 4300 of them)."""
+MAX_DEPTH = 64
+"""Levels of the deepest nesting of lists and objects in a project file (its own fields nest 4)."""
+
+
+class LongInteger:
+    """An integer literal of more than MAX_DIGITS digits, as the JSON reader leaves it: no checker
+    accepts it, so the error names its field."""
+
+    def __init__(self, literal: str) -> None:
+        self.digits = len(literal.lstrip("-"))
+
+    def __repr__(self) -> str:
+        return f"a {self.digits}-digit integer"
+
+
+def read_integer(literal: str) -> int | LongInteger:
+    """``json.loads``'s ``parse_int``: the integer, or a LongInteger past MAX_DIGITS digits."""
+    return LongInteger(literal) if len(literal.lstrip("-")) > MAX_DIGITS else int(literal)
+
+
 def describe(value: Any) -> str:
     """A value as the error message shows it: JSON where possible, cut to 60 characters."""
     try:
@@ -42,6 +64,20 @@ def describe(value: Any) -> str:
     except (TypeError, ValueError):
         text = repr(value)
     return text if len(text) <= 60 else text[:57] + "..."
+
+
+def check_nesting(value: Any, at: str, limit: int = MAX_DEPTH) -> None:
+    """Refuse lists and objects nested deeper than ``limit`` (walked without recursion, so the
+    checkers, copies and writers that recurse afterwards stay far from Python's limit)."""
+    stack = [(value, at, 0)]
+    while stack:
+        value, at, depth = stack.pop()
+        if isinstance(value, (dict, list, tuple)):
+            if depth == limit:
+                raise ProjectError(f"nested deeper than {limit} lists and objects", field=at)
+            items = value.items() if isinstance(value, dict) else enumerate(value)
+            stack.extend((v, sub(at, str(k)) if isinstance(value, dict) else f"{at}[{k}]", depth + 1)
+                         for k, v in items)
 
 
 def fail(at: str, expected: str, value: Any) -> NoReturn:
@@ -133,14 +169,26 @@ def _null(value):
         raise ValueError
 
 
+def _encodes(value: str) -> bool:
+    """Whether UTF-8 can write ``value``: not with a lone surrogate ("\\ud800" in JSON), so such
+    text is refused when read or edited rather than when the project is saved."""
+    try:
+        value.encode("utf-8")
+    except UnicodeEncodeError:
+        return False
+    return True
+
+
 def _text(value):
     if not isinstance(value, str):
         raise TypeError
+    if not _encodes(value):
+        raise ValueError
     return value
 
 
 def _name(value):
-    if not isinstance(value, str) or not value or value != value.strip():
+    if not _text(value) or value != value.strip():
         raise ValueError
     return value
 
@@ -152,7 +200,7 @@ def _flag(value):
 
 
 def _relative_path(value):
-    if not isinstance(value, str) or not value.strip():
+    if not _text(value).strip():
         raise ValueError
     if PurePosixPath(value).is_absolute() or PureWindowsPath(value).is_absolute() or PureWindowsPath(value).drive:
         raise ValueError
@@ -182,7 +230,7 @@ def _iso_time(value):
 
 
 null = Scalar("null", _null)
-text = Scalar("a string", _text)
+text = Scalar("a string of Unicode text", _text)
 name = Scalar("a non-empty string without surrounding spaces", _name)
 flag = Scalar("true or false", _flag)
 relative_path = Scalar("a path relative to the project folder", _relative_path)
@@ -221,6 +269,8 @@ def mapping(value_check: Checker, keys: Sequence[str] | None = None) -> Checker:
         for key, item in value.items():
             if not isinstance(key, str) or not key:
                 fail(at, "an object with non-empty string keys", value)
+            if not _encodes(key):
+                fail(at, "an object with keys of Unicode text", key)
             if keys is not None and key not in keys:
                 raise ProjectError(f"unknown key, expected one of {', '.join(keys)}", field=sub(at, key))
             result[key] = value_check(item, sub(at, key))
@@ -230,17 +280,22 @@ def mapping(value_check: Checker, keys: Sequence[str] | None = None) -> Checker:
 
 
 def json_value(value: Any, at: str) -> Any:
-    """Any JSON value (objects with string keys, finite numbers), copied."""
+    """Any JSON value (objects with string keys, finite numbers, Unicode text), copied."""
     if isinstance(value, dict):
         return mapping(json_value)(value, at)
     if isinstance(value, (list, tuple)):
         return [json_value(v, f"{at}[{i}]") for i, v in enumerate(value)]
-    if value is None or isinstance(value, (str, bool)):
+    if value is None or isinstance(value, bool):
         return value
+    if isinstance(value, str):
+        return text(value, at)
     return number()(value, at)
 
 
-json_object = mapping(json_value)
+def json_object(value: Any, at: str) -> dict[str, Any]:
+    """A JSON object of any JSON values, nested at most MAX_DEPTH levels."""
+    check_nesting(value, at)
+    return mapping(json_value)(value, at)
 joint_roles = mapping(name, ROLES)
 
 
