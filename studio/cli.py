@@ -6,14 +6,13 @@ import sys
 from pathlib import Path
 
 from studio import DISTRIBUTION, __version__
-
-DEMO_PROJECT = Path(__file__).resolve().parent.parent / "projects" / "demo"
+from studio.bundled import demo_project
 
 
 def _gui(args: argparse.Namespace) -> int:
     from studio.ui.app import run  # Qt only when the GUI is asked for
 
-    return run(args.project)
+    return run(args.project or demo_project())
 
 
 def _inspect(args: argparse.Namespace) -> int:
@@ -31,7 +30,7 @@ def _propose(args: argparse.Namespace) -> int:
 def _build(args: argparse.Namespace) -> int:
     from studio.batch import build
 
-    return build(args.project, as_json=args.json)
+    return build(args.project or demo_project(), as_json=args.json)
 
 
 def _positive(text: str) -> float:
@@ -55,7 +54,7 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"studio {__version__} ({DISTRIBUTION})")
     sub = parser.add_subparsers(dest="command")
     gui = sub.add_parser("gui", help="open the project editor (the default)")
-    gui.add_argument("project", nargs="?", type=Path, default=DEMO_PROJECT)
+    gui.add_argument("project", nargs="?", type=Path, help="a project folder (default: the bundled demo)")
     gui.set_defaults(func=_gui)
     inspect = sub.add_parser("inspect", help="joints, frames, height in metres and joint roles of a BVH file")
     inspect.add_argument("file", type=Path)
@@ -67,7 +66,7 @@ def _parser() -> argparse.ArgumentParser:
     propose.add_argument("--json", action="store_true", help="print JSON instead of text")
     propose.set_defaults(func=_propose)
     build = sub.add_parser("build", help="build every model of a project and report on it")
-    build.add_argument("project", type=Path)
+    build.add_argument("project", nargs="?", type=Path, help="a project folder (default: the bundled demo)")
     build.add_argument("--json", action="store_true", help="print JSON instead of text")
     build.set_defaults(func=_build)
     perform = sub.add_parser("perform", help="re-perform a recorded hand stream or a controls file")
