@@ -57,6 +57,22 @@ def auto_radii(positions: np.ndarray) -> np.ndarray:
     return np.where(np.isfinite(nearest), nearest, DEFAULT_RADIUS)
 
 
+def free_position(positions: np.ndarray | Sequence[Sequence[float]], step: float = 0.05,
+                  margin: float = 0.1) -> tuple[float, float]:
+    """Where a new model goes **[ours]**: the point of a grid (spacing ``step``) over
+    [-1 + margin, 1 - margin]² farthest from every existing s_k, positions (K, 2); the one nearest
+    the origin among equals, the origin itself when there is no model yet."""
+    positions = np.asarray(positions, dtype=float).reshape(-1, 2)
+    axis = np.round(np.arange(-1.0 + margin, 1.0 - margin + step / 2, step), 6)
+    grid = np.stack(np.meshgrid(axis, axis), axis=-1).reshape(-1, 2)
+    grid = grid[np.lexsort((grid[:, 0], grid[:, 1], np.round(np.linalg.norm(grid, axis=1), 6)))]
+    if not len(positions):
+        return (0.0, 0.0)
+    nearest = np.linalg.norm(grid[:, None] - positions[None], axis=-1).min(axis=1)
+    x, y = grid[np.argmax(np.round(nearest, 6))]
+    return (round(float(x), 3), round(float(y), 3))
+
+
 class SelectionSpace:
     """The models' positions and radii, and Eq. 9 over points or a whole grid.
 

@@ -5,13 +5,13 @@ import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QSignalBlocker, Qt
 from PySide6.QtWidgets import (
-    QCheckBox, QHBoxLayout, QLabel, QListWidget, QSpinBox, QSplitter, QTableWidget, QTableWidgetItem, QVBoxLayout,
-    QWidget,
+    QCheckBox, QDoubleSpinBox, QHBoxLayout, QLabel, QMenu, QSpinBox, QSplitter, QTableWidget, QTableWidgetItem,
+    QVBoxLayout, QWidget,
 )
 
 from studio.model.action_model import ActionModel, warp
 from studio.model.assignment import ACTION_DOFS
-from studio.project import commands
+from studio.project import ProjectError, authoring, commands
 
 from .component_preview import (
     KEY_POSE_COLOR, ComponentPreview, ComponentTable, FigureRow,
@@ -128,13 +128,27 @@ class ActionModelTab(QWidget):
         self.components_spin.setPrefix("components n' = ")
         self.components_spin.setKeyboardTracking(False)
         self.components_spin.valueChanged.connect(self._on_components)
+        self.components_spin.setToolTip("n': how many key-pose components the left fingers control (METHOD §6)")
         self.moves_body = QCheckBox("moves the body")
+        self.moves_body.setToolTip("A walk, step or jump: when it completes, the character stays where it ended")
         self.moves_body.toggled.connect(self._on_moves_body)
+        self.no_return_spin = QDoubleSpinBox(minimum=0.0, maximum=1.0, singleStep=0.01, decimals=2)
+        self.no_return_spin.setPrefix("no return t = ")
+        self.no_return_spin.setKeyboardTracking(False)
+        self.no_return_spin.setToolTip("Time of no return (normalised action time): past it the action plays out "
+                                       "by itself; or drag the orange line below")
+        self.no_return_spin.valueChanged.connect(self._on_no_return_spin)
         self.examples = QTableWidget(0, 4)
         self.examples.setHorizontalHeaderLabels(("Motion", "Trim", "Key frame", "Duration"))
         self.examples.verticalHeader().hide()
         self.examples.setEditTriggers(QTableWidget.EditTrigger.NoEditTriggers)
         self.examples.horizontalHeader().setStretchLastSection(True)
+        self.examples.setSelectionBehavior(QTableWidget.SelectionBehavior.SelectRows)
+        self.examples.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
+        self.examples.customContextMenuRequested.connect(self._on_examples_menu)
+        self.examples.setToolTip("The model's example motions; right-click to remove one. Add more by dragging "
+                                 "motions onto the model's group in the motion list")
+        self._menu: QMenu | None = None
         self.key_poses = FigureRow()
         self.table = ComponentTable()
         self.table.assignment_chosen.connect(self._on_assignment)
@@ -147,6 +161,7 @@ class ActionModelTab(QWidget):
         header = QHBoxLayout()
         header.addWidget(self.title, 1)
         header.addWidget(self.components_spin)
+        header.addWidget(self.no_return_spin)
         header.addWidget(self.moves_body)
         left = QSplitter(Qt.Orientation.Vertical)
         left.addWidget(self.examples)
@@ -209,6 +224,8 @@ class ActionModelTab(QWidget):
             self.components_spin.setValue(spec.components)
         with QSignalBlocker(self.moves_body):
             self.moves_body.setChecked(spec.moves_body)
+        with QSignalBlocker(self.no_return_spin):
+            self.no_return_spin.setValue(spec.no_return)
         self._show_examples(model, clips)
         self.table.set_model(model, ACTION_DOFS, spec.assignment)
         self.preview.set_model(model.features, model.n_phi, lambda phi: model.key_pose(phi).global_positions,
@@ -243,6 +260,28 @@ class ActionModelTab(QWidget):
     def _on_assignment(self, component: int, dof: str | None) -> None:
         self._push(commands.assignment_command(self.context.project, self.model_name, component, dof))
 
+    def _on_no_return_spin(self, value: float) -> None:
+        command = commands.set_no_return(self.context.project, self.model_name, round(value, 3))
+        command.merge_id = None  # typed: its own step, not the continuation of a drag
+        self._push(command)
+
+    def _on_examples_menu(self, point) -> None:
+        rows = sorted({index.row() for index in self.examples.selectedIndexes()})
+        ids = [self.examples.item(row, 0).text() for row in rows]
+        if not ids:
+            return
+        menu = QMenu(self.examples)
+        remove = menu.addAction(f"Remove {', '.join(ids)} from {self.model_name}")
+        remove.triggered.connect(lambda: self._remove_examples(ids))
+        self._menu = menu
+        menu.popup(self.examples.viewport().mapToGlobal(point))
+
+    def _remove_examples(self, ids: list[str]) -> None:
+        try:
+            self._push(authoring.remove_action_examples(self.context.project, self.model_name, ids))
+        except ProjectError as error:
+            self.context.edit_failed.emit(str(error))
+
     def _on_no_return_dragged(self) -> None:
         """The shaded region follows the line; the one command comes on release."""
         value = round(float(self.timeline.line.value()), 3)
@@ -252,40 +291,3 @@ class ActionModelTab(QWidget):
     def _on_no_return_released(self) -> None:
         if not self.no_return_drag.finished() and self.model is not None:
             self.timeline.set_no_return(self.context.project.action_model(self.model_name).no_return)
-
-
-class ActionModelsTab(QWidget):
-    """The project's action models in a list, the chosen one shown by an `ActionModelTab`."""
-
-    def __init__(self, context: ProjectContext, parent=None):
-        super().__init__(parent)
-        self.context = context
-        self.models = QListWidget()
-        self.models.setMaximumWidth(130)
-        self.models.currentTextChanged.connect(self._on_chosen)
-        self.view = ActionModelTab(context, "")
-        layout = QHBoxLayout(self)
-        layout.addWidget(self.models)
-        layout.addWidget(self.view, 1)
-        for signal in (context.project_opened, context.project_changed, context.built_changed):
-            signal.connect(self._on_models_changed)
-        if context.project is not None:
-            self._on_models_changed()
-
-    def _on_models_changed(self) -> None:
-        """Follow added, removed and renamed models, keeping the chosen one (or its row)."""
-        names = [spec.name for spec in self.context.project.action_models]
-        if names != [self.models.item(i).text() for i in range(self.models.count())]:
-            current, row = self.view.model_name, self.models.currentRow()
-            row = names.index(current) if current in names else min(max(row, 0), len(names) - 1)
-            with QSignalBlocker(self.models):
-                self.models.clear()
-                self.models.addItems(names)
-                self.models.setCurrentRow(row)
-        row = self.models.currentRow()
-        if row >= 0 and names[row] != self.view.model_name:
-            self.view.set_model_name(names[row])
-
-    def _on_chosen(self, name: str) -> None:
-        if name:
-            self.view.set_model_name(name)

@@ -13,7 +13,7 @@ from studio.project import ProjectError
 from studio.project.autosave import discard_autosave, load_autosave, newer_autosave
 from studio.project.store import PROJECT_FILE, project_file
 
-from .action_tab import ActionModelsTab
+from .action_models_tab import ActionModelsTab
 from .autosaver import Autosaver
 from .context import ProjectContext
 from .editor_tab import EditorTab
@@ -125,6 +125,8 @@ class MainWindow(QMainWindow):
         self.undo_action = self.context.undo.undo_action(self)
         self.redo_action = self.context.undo.redo_action(self)
         edit.addActions([self.undo_action, self.redo_action])
+        edit.addSeparator()
+        edit.addActions([self.motion_panel.actions.new_model, self.motion_panel.actions.add_pose])
         self.view_menu = self.menuBar().addMenu("&View")
         self.view_menu.addAction(self.motion_dock.toggleViewAction())
         self._enable_project_actions(False)

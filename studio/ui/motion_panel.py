@@ -1,30 +1,22 @@
-"""The motion panel: the project's motions grouped by the model that uses them, and the author's
-marks of the selected one (base foot, body orientation, pose examples). Every edit is a command."""
+"""The motion panel: the project's motions grouped by the model that uses them (`MotionTree`, with
+its authoring actions), and the author's marks of the selected one (base foot, body orientation,
+pose examples). Every edit is a command."""
 from __future__ import annotations
 
 import math
 
 from PySide6.QtCore import QSignalBlocker, Qt, Signal
-from PySide6.QtWidgets import (QButtonGroup, QCheckBox, QDial, QFormLayout, QGroupBox, QHBoxLayout, QHeaderView,
-                               QPushButton, QRadioButton, QSpinBox, QTreeWidget, QTreeWidgetItem, QVBoxLayout,
-                               QWidget)
+from PySide6.QtWidgets import (QButtonGroup, QCheckBox, QDial, QFormLayout, QGroupBox, QHBoxLayout, QPushButton,
+                               QRadioButton, QSpinBox, QTreeWidgetItem, QVBoxLayout, QWidget)
 
 from studio.model.character import facing_yaw
 from studio.motion.bvh import BVHError
-from studio.project import ProjectError, commands
+from studio.project import commands
 
 from .context import ProjectContext
 from .drag import MarkDrag
-
-ID_ROLE = Qt.ItemDataRole.UserRole
-
-
-def motion_groups(project) -> list[tuple[str, list[str]]]:
-    """(group title, motion ids): the pose model, each action model, then the unused motions."""
-    posed = list(dict.fromkeys(e.motion for e in project.pose_model.examples))
-    groups = [("Pose model", posed)] + [(f"Action: {m.name}", list(m.examples)) for m in project.action_models]
-    used = {i for _, ids in groups for i in ids}
-    return groups + [("Unused", [c.id for c in project.motions if c.id not in used])]
+from .motion_actions import MotionActions
+from .motion_tree import ID_ROLE, MotionTree
 
 
 class OrientationBox(QWidget):
@@ -94,34 +86,35 @@ class OrientationBox(QWidget):
 
 
 class MotionPanel(QWidget):
-    """Lists the motions by the model using them; selecting one shows it in the context."""
+    """Lists the motions by the model using them; selecting one shows it in the context. Right-click
+    a row or a group for what can be done with it; drag motions onto a group to add them there."""
 
     import_requested = Signal()
 
     def __init__(self, context: ProjectContext, parent: QWidget | None = None):
         super().__init__(parent)
         self.context = context
-        self.tree = QTreeWidget()
-        self.tree.setHeaderLabels(["motion", "frames", "key"])
-        self.tree.setRootIsDecorated(True)
-        self.tree.setUniformRowHeights(True)
-        header = self.tree.header()
-        header.setStretchLastSection(False)
-        header.setSectionResizeMode(0, QHeaderView.ResizeMode.Stretch)  # long ids elide, frames and key stay
-        for column in (1, 2):
-            header.setSectionResizeMode(column, QHeaderView.ResizeMode.ResizeToContents)
+        self.tree = MotionTree()
+        self.actions = MotionActions(context, self.tree, self)
+        for action in (self.actions.new_model, self.actions.rename):
+            action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
+            self.addAction(action)
         self.import_button = QPushButton("Import motions…")
+        self.import_button.setToolTip("Add BVH files to the project (Ctrl+I; or drop them on the window)")
+        self.new_model_button = QPushButton("New model")
+        self.new_model_button.setToolTip(self.actions.new_model.toolTip() + " (Ctrl+Shift+N)")
         self.remove_button = QPushButton("Remove")
-        self.remove_button.setToolTip("Remove the motion, its pose examples and its place in action models")
+        self.remove_button.setToolTip(self.actions.remove_motion.toolTip())
         buttons = QHBoxLayout()
-        buttons.addWidget(self.import_button)
-        buttons.addWidget(self.remove_button)
+        for button in (self.import_button, self.new_model_button, self.remove_button):
+            buttons.addWidget(button)
 
         self.marks = QGroupBox("Selected motion")
         self.left = QRadioButton("left")
         self.right = QRadioButton("right")
         self.foot = QButtonGroup(self)
         for button in (self.left, self.right):
+            button.setToolTip("The base foot: the local frame's origin is where it stands at the trim start")
             self.foot.addButton(button)
         feet = QHBoxLayout()
         feet.addWidget(self.left)
@@ -129,6 +122,7 @@ class MotionPanel(QWidget):
         feet.addStretch(1)
         self.orientation = OrientationBox(context)
         self.add_pose_button = QPushButton("Add current frame as pose example")
+        self.add_pose_button.setToolTip("Add the pose at the playhead to the pose model's examples")
         form = QFormLayout(self.marks)
         form.addRow("Base foot", feet)
         form.addRow("Orientation", self.orientation)
@@ -139,46 +133,35 @@ class MotionPanel(QWidget):
         layout.addWidget(self.tree, 1)
         layout.addWidget(self.marks)
 
-        self._groups: list | None = None
         self.tree.currentItemChanged.connect(self._on_current_item)
+        self.tree.customContextMenuRequested.connect(self._on_context_menu)
+        self.tree.itemSelectionChanged.connect(self._refresh_buttons)
         self.import_button.clicked.connect(self.import_requested)
-        self.remove_button.clicked.connect(self._on_remove)
+        self.new_model_button.clicked.connect(self.actions.create_model)
+        self.remove_button.clicked.connect(self.actions.remove_selected)
         self.foot.buttonClicked.connect(self._on_foot)
         self.add_pose_button.clicked.connect(self._on_add_pose)
-        context.project_opened.connect(self._on_project_opened)
+        context.project_opened.connect(self.refresh)
         context.project_changed.connect(self.refresh)
-        context.motion_selected.connect(lambda _: self.refresh())
+        context.motion_selected.connect(self._on_motion_selected)
         context.frame_changed.connect(lambda _: self._refresh_add_pose())
+        self._follow = False
         self.refresh()
 
     def item(self, motion_id: str, group: int = 0) -> QTreeWidgetItem | None:
         """The ``group``-th row showing ``motion_id`` (a motion can be in several groups)."""
-        rows = [it for g in range(self.tree.topLevelItemCount()) for it in self._children(self.tree.topLevelItem(g))
-                if it.data(0, ID_ROLE) == motion_id]
-        return rows[group] if group < len(rows) else None
-
-    @staticmethod
-    def _children(group: QTreeWidgetItem) -> list[QTreeWidgetItem]:
-        return [group.child(i) for i in range(group.childCount())]
+        return self.tree.item(motion_id, group)
 
     # --- model -> widgets -----------------------------------------------------------------------
 
-    def _on_project_opened(self) -> None:
-        self._groups = None
-        self.refresh()
-
     def refresh(self) -> None:
         project = self.context.project
-        groups = motion_groups(project) if project is not None else []
-        shown = [(title, [(i, project.motion(i).trim, project.motion(i).key_frame) for i in ids])
-                 for title, ids in groups]
-        if shown != self._groups:
-            self._fill(shown)
+        self.tree.fill(project)
         self._show_current()
         clip = None if self.context.current_motion is None else project.motion(self.context.current_motion)
         self.marks.setEnabled(clip is not None)
-        self.remove_button.setEnabled(clip is not None)
         self.import_button.setEnabled(project is not None)
+        self._refresh_buttons()
         if clip is None:
             return
         with QSignalBlocker(self.foot):
@@ -186,22 +169,25 @@ class MotionPanel(QWidget):
         self.orientation.show_clip(clip)
         self._refresh_add_pose()
 
-    def _fill(self, shown) -> None:
-        self._groups = shown
-        with QSignalBlocker(self.tree):
-            self.tree.clear()
-            for title, rows in shown:
-                group = QTreeWidgetItem(self.tree, [title, str(len(rows)), ""])
-                group.setFlags(Qt.ItemFlag.ItemIsEnabled)
-                for motion_id, (start, stop), key in rows:
-                    child = QTreeWidgetItem(group, [motion_id, str(stop - start), "" if key is None else str(key)])
-                    child.setData(0, ID_ROLE, motion_id)
-                group.setExpanded(True)
+    def _on_motion_selected(self, _motion_id) -> None:
+        self._follow = True  # another view chose the motion: the tree follows, even from a group
+        try:
+            self.refresh()
+        finally:
+            self._follow = False
+
+    def _refresh_buttons(self) -> None:
+        self.actions.refresh()
+        self.new_model_button.setEnabled(self.actions.new_model.isEnabled())
+        self.remove_button.setEnabled(self.actions.remove_motion.isEnabled())
 
     def _show_current(self) -> None:
-        """Make the tree's current row one of the selected motion's."""
+        """Make the tree's current row one of the selected motion's (unless a model's group is current,
+        to be renamed or deleted)."""
         current = self.tree.currentItem()
         motion_id = self.context.current_motion
+        if current is not None and current.parent() is None and not self._follow:
+            return
         if (current.data(0, ID_ROLE) if current else None) != motion_id:
             with QSignalBlocker(self.tree):
                 self.tree.setCurrentItem(self.item(motion_id) if motion_id else None)
@@ -221,6 +207,10 @@ class MotionPanel(QWidget):
         if motion_id is not None and motion_id != self.context.current_motion:
             self.context.select_motion(motion_id)
 
+    def _on_context_menu(self, point) -> None:
+        if self.context.project is not None:
+            self.actions.menu(self.tree.itemAt(point)).popup(self.tree.viewport().mapToGlobal(point))
+
     def _on_foot(self, button) -> None:
         foot = "left" if button is self.left else "right"
         self.context.push(commands.set_base_foot(self.context.project, self.context.current_motion, foot))
@@ -228,11 +218,3 @@ class MotionPanel(QWidget):
     def _on_add_pose(self) -> None:
         self.context.push(commands.add_pose_example(self.context.project, self.context.current_motion,
                                                     self.context.frame))
-
-    def _on_remove(self) -> None:
-        try:
-            command = commands.delete_motion(self.context.project, self.context.current_motion)
-        except ProjectError as error:
-            self.context.edit_failed.emit(str(error))
-            return
-        self.context.push(command)

@@ -66,3 +66,35 @@ def click(plot, x: float, y: float, double: bool = False) -> None:
     if double:
         _send(target, QEvent.Type.MouseButtonDblClick, point, left, left)
         _send(target, QEvent.Type.MouseButtonRelease, point, left, none)
+
+
+def window_click(widget, point, button=Qt.MouseButton.LeftButton, modifiers=Qt.KeyboardModifier.NoModifier,
+                 double: bool = False) -> None:
+    """A click at ``point`` of ``widget`` delivered through its window, as the windowing system
+    delivers it (so a right click also opens the context menu)."""
+    from PySide6.QtTest import QTest
+
+    top = widget.window()
+    at = widget.mapTo(top, point)
+    if double:
+        QTest.mouseDClick(top.windowHandle(), button, modifiers, at)
+    else:
+        QTest.mouseClick(top.windowHandle(), button, modifiers, at)
+
+
+def context_menu(qtbot, widget, point):
+    """Right-click ``point`` of ``widget``; returns the menu that pops up."""
+    window_click(widget, point, Qt.MouseButton.RightButton)
+    qtbot.waitUntil(lambda: QApplication.activePopupWidget() is not None, timeout=2000)
+    return QApplication.activePopupWidget()
+
+
+def choose(qtbot, menu, *path: str) -> None:
+    """Click the menu's action named path[0] (then, in its submenu, path[1], ...)."""
+    for text in path:
+        action = next(a for a in menu.actions() if a.text() == text)
+        assert action.isEnabled(), f"{text!r} is disabled"
+        window_click(menu, menu.actionGeometry(action).center())
+        if action.menu() is not None:
+            qtbot.waitUntil(lambda a=action: a.menu().isVisible(), timeout=2000)
+            menu = action.menu()

@@ -4,7 +4,8 @@ import pytest
 from gui_helpers import drag, drawn_pixels, open_context
 
 from studio.project import commands
-from studio.ui.action_tab import ActionModelsTab, ActionModelTab
+from studio.ui.action_models_tab import ActionModelsTab
+from studio.ui.action_tab import ActionModelTab
 
 
 @pytest.fixture

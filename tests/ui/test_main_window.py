@@ -14,7 +14,7 @@ from window_helpers import Button, demo_or_small, dialogs, folder, settings_file
 from studio.project import commands, load_project
 from studio.project.autosave import autosave_file
 from studio.ui.main_window import MainWindow
-from studio.ui.motion_panel import motion_groups
+from studio.ui.motion_tree import motion_groups
 
 
 def test_opens_the_project_with_its_groups_and_draws_the_selected_motion(qtbot, window, demo_or_small):
@@ -25,7 +25,7 @@ def test_opens_the_project_with_its_groups_and_draws_the_selected_motion(qtbot, 
     assert window.windowTitle() == f"{project.name}[*] — studio" and not window.isWindowModified()
     tree = window.motion_panel.tree
     titles = [tree.topLevelItem(i).text(0) for i in range(tree.topLevelItemCount())]
-    assert titles == [title for title, _ in motion_groups(project)]
+    assert titles == [title for _, title, _ in motion_groups(project)]
     assert titles[0] == "Pose model" and len(titles) == len(project.action_models) + 2
     assert window.build_label.text().startswith("built: pose model k=")
     clip = project.action_models[0].examples[0]
