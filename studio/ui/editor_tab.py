@@ -9,6 +9,9 @@ from studio.model.character import Character, local_frame
 from studio.motion.bvh import BVHError
 
 from .context import ProjectContext
+from .proposal_bar import ProposalBar
+from .proposal_marks import ProposalMarks
+from .proposer import ProposalService
 from .timeline import TimelineView
 from .viewport import SkeletonView, StickFigure
 
@@ -32,9 +35,17 @@ class EditorTab(QWidget):
         self.context = context
         self.view = SkeletonView()
         self.timeline = TimelineView(context)
+        self.proposals = ProposalService(context, self)
+        self.proposal_marks = ProposalMarks(self.timeline, self.proposals)
+        self.proposal_bar = ProposalBar(context, self.proposals)
+        below = QWidget()
+        column = QVBoxLayout(below)
+        column.setContentsMargins(0, 0, 0, 0)
+        column.addWidget(self.timeline, 1)
+        column.addWidget(self.proposal_bar)
         splitter = QSplitter(Qt.Orientation.Vertical)
         splitter.addWidget(self.view)
-        splitter.addWidget(self.timeline)
+        splitter.addWidget(below)
         splitter.setStretchFactor(0, 3)
         splitter.setStretchFactor(1, 1)
         layout = QVBoxLayout(self)
