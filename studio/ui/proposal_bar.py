@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 
-from PySide6.QtWidgets import QHBoxLayout, QLabel, QProgressBar, QPushButton, QWidget
+from PySide6.QtWidgets import QHBoxLayout, QLabel, QProgressBar, QPushButton, QSizePolicy, QWidget
 
 from studio.project.proposing import (accept_all_command, accept_command, matching_example, no_return_command,
                                       proposed_no_return, split_command)
@@ -23,9 +23,14 @@ class ProposalBar(QWidget):
         self.context, self.service = context, service
         self.summary = QLabel()
         self.summary.setWordWrap(False)
+        # a long summary or the progress bar coming and going never resizes the timeline above
+        self.summary.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
         self.progress = QProgressBar()
         self.progress.setFormat("proposing marks %v of %m")
-        self.progress.setMaximumWidth(220)
+        self.progress.setFixedWidth(200)
+        policy = self.progress.sizePolicy()
+        policy.setRetainSizeWhenHidden(True)
+        self.progress.setSizePolicy(policy)
         self.accept_button = QPushButton("Accept")
         self.accept_button.setToolTip("Set this motion's unset marks to the proposed ones (one undo step)")
         self.accept_all_button = QPushButton("Accept all")
@@ -39,6 +44,9 @@ class ProposalBar(QWidget):
         for widget in (self.progress, self.accept_button, self.accept_all_button, self.split_button,
                        self.no_return_button):
             row.addWidget(widget)
+        kept = self.no_return_button.sizePolicy()
+        kept.setRetainSizeWhenHidden(True)
+        self.no_return_button.setSizePolicy(kept)
         self.accept_button.clicked.connect(self._on_accept)
         self.accept_all_button.clicked.connect(self._on_accept_all)
         self.split_button.clicked.connect(self._on_split)

@@ -65,6 +65,8 @@ class ProposalMarks:
         line = pg.InfiniteLine(pos=frame, movable=False, pen=pen, label=label,
                                labelOpts={"position": 0.78, "color": KEY_COLOUR})
         line.setToolTip(tip)
+        line.setAcceptedMouseButtons(Qt.MouseButton.NoButton)  # the artist's marks below stay draggable
+        line.setAcceptHoverEvents(False)
         line.setZValue(2)
         self.timeline.plot.addItem(line)
         return line
