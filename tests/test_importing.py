@@ -10,13 +10,13 @@ import pytest
 
 from studio.motion import bvh
 from studio.project import Project, UndoStack, load_project, project_to_dict
+from studio.project.build import clip_motion
+from studio.project.fitting import BONE_TOLERANCE_M, skeleton_differences
 from studio.project.importing import (
-    BONE_TOLERANCE_M,
     import_command,
     import_motions,
     project_character,
     relocated_paths,
-    skeleton_differences,
     unique_id,
 )
 
@@ -56,26 +56,35 @@ def test_a_bandai_take_fits_and_gets_a_relative_path(project, data_dir):
     assert project_to_dict(project) == before  # checking adds nothing
 
 
-def test_a_cmu_file_on_a_bandai_project_is_refused_with_its_joints(project, data_dir):
+def test_a_cmu_file_on_a_bandai_project_is_refused_for_its_body(project, data_dir):
     result = import_motions(project, [data_dir / CMU])
     assert result.clips == []
     [(path, reason)] = result.errors
     assert path == str(data_dir / CMU)
-    assert reason == ("missing joints: joint_Root, Chest, Shoulder_L, UpperArm_L, LowerArm_L, Hand_L and 12 more; "
-                      "extra joints: LHipJoint, LeftUpLeg, LeftLeg, LeftFoot, LeftToeBase, RHipJoint and 21 more")
+    assert reason == ("its body differs from the character's: the spine (Hips → Spine1) is 0.277 of the leg "
+                      "length, the character's 0.309 (-10 %, more than 10 %)")
+    [check] = result.checks
+    assert check.clip is None and check.fit.mapping is not None and "LFingers" in check.joints
 
 
-def test_longer_bones_are_refused_and_a_moved_pelvis_is_not(project, data_dir, tmp_path):
-    long_shin = _rewritten(data_dir, tmp_path, "long_shin.bvh", "LowerLeg_L", factor=1.1)
+def test_a_longer_thigh_is_mapped_and_a_much_longer_one_refused(project, data_dir, tmp_path):
+    long_thigh = _rewritten(data_dir, tmp_path, "long_thigh.bvh", "LowerLeg_L", factor=1.1)  # the knee's offset
+    longer_thigh = _rewritten(data_dir, tmp_path, "longer_thigh.bvh", "LowerLeg_L", factor=1.3)
     moved_hips = _rewritten(data_dir, tmp_path, "moved_hips.bvh", "Hips", shift=(0, 7.0, 3.0))
-    result = import_motions(project, [long_shin, moved_hips])
-    assert [c.path.rsplit("/", 1)[-1] for c in result.clips] == ["moved_hips.bvh"]
-    [(path, reason)] = result.errors
-    assert path == str(long_shin)
+    result = import_motions(project, [long_thigh, longer_thigh, moved_hips])
+    assert [c.path.rsplit("/", 1)[-1] for c in result.clips] == ["long_thigh.bvh", "moved_hips.bvh"]
+    mapped, refused, direct = result.checks
     skeleton = bvh.load(data_dir / BOW).skeleton
-    thigh_cm = np.linalg.norm(skeleton.offsets[skeleton.index("LowerLeg_L")])  # Bandai: centimetres
-    assert reason == (f"1 bone(s) differ by more than {100 * BONE_TOLERANCE_M:g} cm: "
-                      f"LowerLeg_L {1.1 * thigh_cm:.1f} cm (character {thigh_cm:.1f} cm)")
+    thigh, shin = (np.linalg.norm(skeleton.offsets[skeleton.index(n)]) for n in ("LowerLeg_L", "Foot_L"))  # cm
+    assert mapped.fit.mapping is not None and mapped.fit.own == [
+        f"1 bone(s) differ by more than {100 * BONE_TOLERANCE_M:g} cm: "
+        f"LowerLeg_L {1.1 * thigh:.1f} cm (character {thigh:.1f} cm)"]
+    assert direct.fit.mapping is None and direct.fit.own == []
+    # the thigh, 1.3 x as long, over the mean of both legs' thigh + shin
+    ratio, ours = 1.3 * thigh / ((1.3 * thigh + shin + thigh + shin) / 2), thigh / (thigh + shin)
+    assert refused.reason == (f"its body differs from the character's: the thigh l (UpperLeg_L → LowerLeg_L) is "
+                              f"{ratio:.3f} of the leg length, the character's {ours:.3f} "
+                              f"({100 * (ratio / ours - 1):+.0f} %, more than 10 %)")
 
 
 def test_a_bone_within_the_tolerance_fits(project, data_dir, tmp_path):
@@ -141,6 +150,8 @@ def test_relocated_paths_point_at_the_same_files(project, tmp_path):
         assert (tmp_path / "elsewhere" / paths[clip.id]).resolve() == project.motion_path(clip.id).resolve()
 
 
-def test_a_skeleton_without_toes_names_the_missing_roles(project, data_dir):
+def test_a_skeleton_without_toes_is_refused_for_its_legs_not_its_toes(project, data_dir):
     [(_, reason)] = import_motions(project, [data_dir / "other-skeletons/test_mocapbank.bvh"]).errors
-    assert reason.startswith("missing roles: toes_l, toes_r; missing joints: joint_Root, ")
+    assert "toes" not in reason
+    assert [part.split(" (")[0] for part in reason.split("; ")] == [
+        f"its body differs from the character's: the {bone}" for bone in ("thigh l", "thigh r", "shin l", "shin r")]

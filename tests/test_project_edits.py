@@ -30,6 +30,7 @@ EDITS = [
     ("set_orientation", ("straight_1", "auto"), "orientation_changed", ("straight_1", "auto")),
     ("set_label", ("jab_2", "second jab"), "label_changed", ("jab_2", "second jab")),
     ("set_notes", ("jab_2", "a bit slow"), "notes_changed", ("jab_2", "a bit slow")),
+    ("set_motion_joint_role", ("jab_2", "hand_l", "Hand_L"), "motion_joint_role_changed", ("jab_2", "hand_l", "Hand_L")),
     ("add_pose_example", ("bow_normal", 130), "pose_example_added", (4, PoseExample("bow_normal", 130))),
     ("add_pose_example", ("kick_take", 5, 0), "pose_example_added", (0, PoseExample("kick_take", 5))),
     ("remove_pose_example", (0,), "pose_example_removed", (0, PoseExample("bow_normal", 137))),
@@ -140,6 +141,9 @@ REFUSED = [
     ("set_setting", ("dead_zone", -0.1), "performance.dead_zone: expected a number in [0, 1), found -0.1"),
     ("add_take", ({"file": "/abs/take.bvh"},), 'performance.takes[1].file: expected a path relative to the project '
      'folder, found "/abs/take.bvh"'),
+    ("set_motion_joint_role", ("jab_1", "tail", "Hips"), 'motions[0].joint_roles.tail: unknown key, expected one of '
+     'pelvis, neck, head, clavicle_l, clavicle_r, upper_arm_l, upper_arm_r, forearm_l, forearm_r, hand_l, hand_r, '
+     'hip_l, hip_r, knee_l, knee_r, ankle_l, ankle_r, toes_l, toes_r'),
     ("set_joint_role", ("neck", 5), 'character.joint_roles.neck: expected a non-empty string without surrounding '
      "spaces, found 5"),
 ]

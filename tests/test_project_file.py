@@ -121,7 +121,7 @@ BAD_FIELDS = [
     ("motions[2].orientation", 200, 'expected "auto" or a number in [-180, 180], found 200'),
     ("motions[0].id", DELETE, "missing (required)"),
     ("motions[3].id", "jab_1", 'duplicate id "jab_1" (also motions[0])'),
-    ("motions[0].trimm", [0, 1], "unknown field, expected one of base_foot, id, key_frame, label, notes, "
+    ("motions[0].trimm", [0, 1], "unknown field, expected one of base_foot, id, joint_roles, key_frame, label, notes, "
      "orientation, path, trim"),
     ("motions[0].path", "/tmp/x.bvh", 'expected a path relative to the project folder, found "/tmp/x.bvh"'),
     ("motions[0].label", 3, "expected a string of Unicode text, found 3"),

@@ -13,7 +13,7 @@ from scipy.spatial.transform import Rotation
 
 from studio.motion import bvh
 from studio.motion.retarget import body_differences, map_roles, retarget
-from studio.motion.rig import make_rig
+from studio.motion.rig import make_rig, rests_as_a_body
 from studio.motion.roles import detect_roles
 from studio.motion.rotations import matrix_to_euler
 from studio.motion.units import leg_length
@@ -128,11 +128,13 @@ def _scrambled(motion, rig, seed=7):
 def test_twists_come_back_whatever_the_joint_axes_of_the_rest_pose():
     """A rig whose limb joints have scrambled axes (its rest pose a heap of bones) retargeted onto the
     original: the hinge axes measured on the frames recover every local rotation."""
-    motion, rig = _motion(RIGS["xia"]), _rig(RIGS["xia"])
+    motion = _motion(RIGS["xia"])
+    rig = make_rig(motion.skeleton, detect_roles(motion.skeleton), motion, measure=True)  # both measured
     scrambled = _scrambled(motion, rig)
     np.testing.assert_allclose(scrambled.global_positions(), motion.global_positions(), atol=1e-9)
     assert not np.allclose(scrambled.skeleton.rest_positions(), motion.skeleton.rest_positions(), atol=1.0)
     other = make_rig(scrambled.skeleton, detect_roles(scrambled.skeleton), scrambled)
+    assert not rests_as_a_body(scrambled.skeleton, other.roles) and rests_as_a_body(motion.skeleton, rig.roles)
     out = retarget(scrambled, map_roles(other, rig))
     carried = sorted(rig.frames)  # anchors and the joints between them: all but fingers and thumbs
     error = Rotation.from_matrix(out.local_rotations()[:, carried]).inv() * Rotation.from_matrix(
@@ -143,9 +145,11 @@ def test_twists_come_back_whatever_the_joint_axes_of_the_rest_pose():
 def test_the_rest_pose_axes_alone_miss_the_twist_the_frames_recover():
     """Without frames the scrambled rig's hinges come from its rest pose, which is no body: the thighs
     turn about themselves, which is why import and export measure the rigs on their motions."""
-    motion, rig = _motion(RIGS["xia"]), _rig(RIGS["xia"])
+    motion = _motion(RIGS["xia"])
+    rig = make_rig(motion.skeleton, detect_roles(motion.skeleton), motion, measure=True)
     scrambled = _scrambled(motion, rig)
-    blind = make_rig(scrambled.skeleton, detect_roles(scrambled.skeleton, positions=scrambled.global_positions()[:50]))
+    blind = make_rig(scrambled.skeleton, detect_roles(scrambled.skeleton, positions=scrambled.global_positions()[:50]),
+                     scrambled, measure=False)
     out = retarget(scrambled, map_roles(blind, rig))
     hip = rig.anchors["hip_l"]
     error = Rotation.from_matrix(out.local_rotations()[:, hip]).inv() * Rotation.from_matrix(motion.local_rotations()[:, hip])
@@ -258,3 +262,23 @@ def test_the_file_is_written_in_the_rigs_channel_orders_and_reads_back(tmp_path)
     again = bvh.load(path)
     assert again.skeleton.names == free.skeleton.names and again.skeleton.channels == free.skeleton.channels
     np.testing.assert_allclose(again.global_positions(), out.global_positions(), atol=1e-4)  # cm, 9 digits
+
+
+@pytest.mark.parametrize("name", ["bandai", *RIGS])
+def test_which_rigs_rest_as_a_body(name):
+    """Bandai's zero-rotation pose lays its bones along ±X; every other family rests in a T-, A- or
+    I-pose (test_mocapbank and the 3ds Max CMU with the arms down)."""
+    motion = _motion(BANDAI if name == "bandai" else RIGS[name])
+    assert rests_as_a_body(motion.skeleton, _rig(BANDAI if name == "bandai" else RIGS[name]).roles) == (name != "bandai")
+
+
+def test_one_skeleton_under_two_motions_maps_as_it_is():
+    """01_01 and the Xia files share CMU's skeleton: whichever motion each rig came with, the map
+    between them changes nothing (a rig that rests as a body is framed on its rest pose)."""
+    mapping = map_roles(_rig(RIGS["cmu"]), _rig(RIGS["xia"]))
+    for anchor, correction in mapping.corrections.items():
+        np.testing.assert_allclose(correction, np.eye(3), atol=1e-12, err_msg=anchor)
+    out = retarget(_motion(RIGS["cmu"]), mapping)
+    kept = [j for j, n in enumerate(mapping.source.skeleton.names) if n not in mapping.left_out]
+    np.testing.assert_allclose(out.global_positions()[:, kept], _motion(RIGS["cmu"]).global_positions()[:, kept],
+                               atol=1e-9)

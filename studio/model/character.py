@@ -2,13 +2,14 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from studio.motion.kinematics import forward_kinematics
 from studio.motion.motion import Motion
+from studio.motion.rig import Rig, make_rig
 from studio.motion.roles import JointRoles, detect_roles
 from studio.motion.skeleton import Skeleton
 from studio.motion.units import estimate_scale
@@ -18,11 +19,18 @@ UP = np.array([0.0, 1.0, 0.0])
 
 @dataclass(frozen=True, eq=False)
 class Character:
-    """A skeleton with its joint roles and its scale (metres per file unit)."""
+    """A skeleton with its joint roles and its scale (metres per file unit); `reference`: frames of a
+    motion on it (the file it came from), on which its `rig` measures its hinges for retargeting."""
 
     skeleton: Skeleton
     roles: JointRoles
     metres_per_unit: float
+    reference: Motion | None = None
+
+    @cached_property
+    def rig(self) -> Rig:
+        """The character as a rig, for mapping motions of other skeletons onto it and takes off it."""
+        return make_rig(self.skeleton, self.roles, self.reference)
 
     @property
     def rest_translations(self) -> np.ndarray:

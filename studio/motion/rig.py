@@ -6,9 +6,10 @@ frame aligned with the body; Bandai's zero-rotation pose lays every bone along �
 set by the authoring tool. So each anchor (the roles, and the chest: the joint the neck and the arms
 leave) and each joint between two anchors gets a frame W = [bone, reference ⊥ bone, bone × reference]
 built from world joint positions, and C = mean over frames of Gᵀ W: the same body-part frame in the
-joint's local axes, measured on a motion's frames (`make_rig(..., motion)`), else on the rest pose
-(one frame, G = I). The trunk's bones (pelvis, chest, neck) are its rest pose's, carried by its
-frames: its children sit still in them.
+joint's local axes, measured on the rest pose (one frame, G = I) when it stands like a body (a T-,
+A- or I-pose: `rests_as_a_body`), else on the frames of a motion (`make_rig(..., motion)`). The
+trunk's bones (pelvis, chest, neck) are always its rest pose's, carried by its frames: its children
+sit still in them.
 
 | joint | bone toward | reference |
 |---|---|---|
@@ -97,6 +98,22 @@ class Rig:
         return anchor_joints(self.roles)
 
 
+def rests_as_a_body(skeleton: Skeleton, roles: JointRoles) -> bool:
+    """Whether the rest pose stands like a body (a T-, A- or I-pose): both thighs within 45° of
+    straight down from the pelvis to the chest, neither upper arm more than 30° above horizontal nor
+    across to the other side. Such a rig's frames come from its rest pose alone, the same whichever
+    motion it carries."""
+    rest, joints = skeleton.rest_positions(), anchor_joints(roles)
+    up = _unit(rest[joints.get("chest", joints["neck"])] - rest[joints["pelvis"]])
+    left = _unit(np.cross(up, np.cross(rest[joints["hip_l"]] - rest[joints["hip_r"]], up)))
+    for s, sign in (("l", 1.0), ("r", -1.0)):
+        thigh = _unit(rest[joints[f"knee_{s}"]] - rest[joints[f"hip_{s}"]])
+        arm = _unit(rest[joints[f"forearm_{s}"]] - rest[joints[f"upper_arm_{s}"]])
+        if thigh @ -up < np.cos(np.radians(45.0)) or arm @ up > np.sin(np.radians(30.0)) or sign * (arm @ left) < -0.5:
+            return False
+    return True
+
+
 class _Builder:
     """World frames W (F, 3, 3) anchor by anchor, and their C = mean Gᵀ W (on the rest pose: G = I)."""
 
@@ -137,13 +154,16 @@ class _Builder:
                 self.W[anchor] = self.world[:, joint] @ self.C[joint]
 
 
-def make_rig(skeleton: Skeleton, roles: JointRoles | None = None, motion: Motion | None = None) -> Rig:
+def make_rig(skeleton: Skeleton, roles: JointRoles | None = None, motion: Motion | None = None,
+             measure: bool | None = None) -> Rig:
     """The Rig of `skeleton` (roles detected when not given: RoleError when they cannot be), its frames
-    measured on the frames of `motion` (on this skeleton), else on the rest pose (module docstring)."""
+    measured on the frames of `motion` (on this skeleton) where `measure` (default: unless the rest
+    pose stands like a body), else on the rest pose (module docstring)."""
     roles = detect_roles(skeleton) if roles is None else roles
     if motion is not None and not motion.skeleton.same_layout(skeleton):
         raise ValueError("the motion is not on this skeleton")
-    b = _Builder(skeleton, roles, motion)
+    measure = not rests_as_a_body(skeleton, roles) if measure is None else measure
+    b = _Builder(skeleton, roles, motion if measure else None)
     joints = b.joints
     # the trunk's bones on the rest pose (its children sit still in its frames), carried by its frames
     up = b.longest(b.bone("pelvis", "chest", True), b.bone("pelvis", "neck", True))[0]

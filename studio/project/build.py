@@ -19,7 +19,6 @@ from studio.model.selection import SelectionSpace
 from studio.motion import bvh
 from studio.motion.motion import Motion
 from studio.motion.roles import RoleError, detect_roles
-from studio.motion.skeleton import Skeleton
 from studio.motion.units import estimate_scale
 from studio.runtime.calibration import Calibration
 from studio.runtime.controller import Controller, ControllerSettings
@@ -27,6 +26,7 @@ from studio.runtime.hand_driver import HandDriver
 from studio.runtime.pipeline import InputSettings
 
 from .controls_file import read_anchors
+from .fitting import on_character
 from .references import check_trim
 
 POSE_ANCHOR = "pose model"
@@ -102,28 +102,54 @@ def _load_motion(path: str, mtime_ns: int, size: int) -> Motion:
     return bvh.load(path)
 
 
-class _Motions:
-    """The project's motion clips' files, by clip id."""
+def _load_file(path) -> Motion:
+    try:
+        stat = path.stat()
+    except OSError as error:
+        raise bvh.BVHError(path, None, f"cannot open: {error.strerror or error}") from None
+    return _load_motion(str(path), stat.st_mtime_ns, stat.st_size)
 
-    def __init__(self, project):
-        self.project = project
+
+class _Motions:
+    """The project's motion clips, by clip id: their files as read (`file`), and on the character."""
+
+    def __init__(self, project, character: Character | None = None):
+        self.project, self.character = project, character
+
+    def file(self, clip_id: str) -> Motion:
+        return _load_file(self.project.motion_path(clip_id))
 
     def __call__(self, clip_id: str) -> Motion:
-        path = self.project.motion_path(clip_id)
+        """The clip's motion on the character's skeleton (fitting.py); ModelError naming the clip
+        when it does not fit."""
         try:
-            stat = path.stat()
-        except OSError as error:
-            raise bvh.BVHError(path, None, f"cannot open: {error.strerror or error}") from None
-        return _load_motion(str(path), stat.st_mtime_ns, stat.st_size)
+            return on_character(self.character, self.file(clip_id), self.project.motion(clip_id).joint_roles)
+        except ValueError as error:
+            if isinstance(error, bvh.BVHError):
+                raise
+            raise ModelError(f"motion {clip_id!r}: {error}") from None
 
 
-def make_character(project, skeleton: Skeleton) -> Character:
-    """The character `skeleton` makes with the project's joint-role overrides and scale
-    ("auto": estimated from its proportions). Raises RoleError when its roles are not found."""
+def clip_motion(project, clip_id: str, character: Character) -> Motion:
+    """Clip `clip_id`'s motion on `character`'s skeleton: its file's, mapped by roles where it is
+    another skeleton. Raises BVHError for a bad file, ModelError for one that does not fit."""
+    return _Motions(project, character)(clip_id)
+
+
+def make_character(project, motion: Motion) -> Character:
+    """The character the skeleton of `motion` makes with the project's joint-role overrides and scale
+    ("auto": estimated from its proportions), its frames the reference of its rig. Raises RoleError
+    when its roles are not found."""
     spec = project.character
-    roles = detect_roles(skeleton, spec.joint_roles or None)
-    scale = estimate_scale(skeleton, roles, None if spec.scale == "auto" else spec.scale)
-    return Character(skeleton, roles, scale.metres_per_unit)
+    return _character(motion, tuple(sorted(spec.joint_roles.items())), spec.scale)
+
+
+@lru_cache(maxsize=16)
+def _character(motion: Motion, joint_roles: tuple[tuple[str, str], ...], scale: str | float) -> Character:
+    """One Character per file version, overrides and scale (the motions mapped onto it are kept with it)."""
+    roles = detect_roles(motion.skeleton, dict(joint_roles) or None)
+    units = estimate_scale(motion.skeleton, roles, None if scale == "auto" else scale)
+    return Character(motion.skeleton, roles, units.metres_per_unit, motion)
 
 
 def project_character(project) -> Character | None:
@@ -131,13 +157,13 @@ def project_character(project) -> Character | None:
     Raises ModelError when its roles cannot be found, BVHError for a bad file."""
     spec = project.character
     if spec.skeleton is not None:
-        skeleton = bvh.load(project.path(spec.skeleton)).skeleton
+        motion = _load_file(project.path(spec.skeleton))
     elif project.motions:
-        skeleton = _Motions(project)(project.motions[0].id).skeleton
+        motion = _Motions(project).file(project.motions[0].id)
     else:
         return None
     try:
-        return make_character(project, skeleton)
+        return make_character(project, motion)
     except RoleError as error:
         raise ModelError(f"character: {error}") from None
 
@@ -177,16 +203,14 @@ def build_project(project, progress: Callable[[float, str], None] | None = None,
 
     def anchor(name: str, key: str) -> Anchor | None:
         return earlier.get(key) or anchors.get(name)
-    motions = _Motions(project)
     report(0.0, "loading the character")
     character = project_character(project)
     if character is None:
         raise ModelError("the project has no skeleton and no motions")
+    motions = _Motions(project, character)
     frame_times = []
     for i, clip in enumerate(project.motions):
-        motion = motions(clip.id)
-        if not motion.skeleton.same_layout(character.skeleton):
-            raise ModelError(f"motion {clip.id!r}: its skeleton differs from the character's")
+        motion = motions(clip.id)  # on the character's skeleton, or ModelError naming the clip
         check_trim(clip, motion.num_frames, f"motions[{i}].trim")  # the file may have changed since loading
         frame_times.append(motion.frame_time)
 

@@ -305,6 +305,11 @@ def set_key_frame(project: Project, motion_id: str, frame: int | None, old: Any 
                 project.motion(motion_id).key_frame, frame, old, ("key_frame", motion_id))
 
 
+def set_motion_joint_role(project: Project, motion_id: str, role: str, joint: str | None) -> Command:
+    return _set(f"Set joint for {role} in {motion_id}", lambda j: project.set_motion_joint_role(motion_id, role, j),
+                project.motion(motion_id).joint_roles.get(role), joint, _CURRENT)
+
+
 def set_base_foot(project: Project, motion_id: str, foot: str) -> Command:
     return _set(f"Set base foot of {motion_id}", lambda f: project.set_base_foot(motion_id, f),
                 project.motion(motion_id).base_foot, foot, _CURRENT)

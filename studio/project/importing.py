@@ -1,11 +1,12 @@
 """Import example motions: check each BVH file against the project's character, make its MotionClip.
 
-A file is refused (`ImportRefused`, with every reason) when its skeleton is not the character's:
-missing or extra joint roles and joints, another hierarchy or channel layout, or bones below the
-pelvis longer or shorter than the character's by more than `BONE_TOLERANCE_M`. The root and pelvis
-offsets are positions, not bones, and differ between takes (Bandai's Hips offset), so they are not
-compared. The first file imported into a project with no skeleton and no motions becomes the
-character.
+A file fits the character (fitting.py) when its skeleton is the character's, or when every role the
+method uses is found in it and its body is alike (no leg or spine bone more than 10 % longer or
+shorter relative to the leg length): then it is mapped onto the character by its roles, and
+`FileCheck.fit` holds the mapping (role by role, and the joints left out) for the import dialog.
+Otherwise it is refused (`ImportRefused`, with every reason). Role overrides for a file (the artist's
+fix, role -> joint name) go into its clip's `joint_roles`. The first file imported into a project
+with no skeleton and no motions becomes the character.
 
     result = import_motions(project, paths, copy=False)
     stack.push(import_command(project, result.clips))      # one undoable step
@@ -17,97 +18,34 @@ import filecmp
 import os
 import shutil
 import warnings
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-
-import numpy as np
 
 from studio.model.character import Character
 from studio.model.pca import ModelError
 from studio.motion import bvh
 from studio.motion.motion import Motion
-from studio.motion.roles import RoleError, detect_roles
-from studio.motion.skeleton import Skeleton
+from studio.motion.roles import RoleError
 
 from . import commands
 from .build import make_character, project_character
 from .commands import Command
+from .fitting import Fit, fit
 from .parts import MotionClip
 from .project import Project
 
-BONE_TOLERANCE_M = 0.01
-"""Largest difference in a bone's length (metres) between a motion and the character."""
 MOTIONS_FOLDER = "motions"
 """Where imported files are copied inside the project folder, when copying is asked for."""
-_SHOWN = 6  # names listed in a reason before "and N more"
 
 
 class ImportRefused(ValueError):
     """A motion file that does not fit the project; ``reasons`` says every way it does not."""
 
-    def __init__(self, path: str | Path, reasons: Sequence[str]) -> None:
-        self.path, self.reasons = str(path), list(reasons)
+    def __init__(self, path: str | Path, reasons: Sequence[str], fit: Fit | None = None,
+                 joints: Sequence[str] = ()) -> None:
+        self.path, self.reasons, self.fit, self.joints = str(path), list(reasons), fit, list(joints)
         super().__init__(f"{self.path}: " + "; ".join(self.reasons))
-
-
-def _listed(names: Sequence[str]) -> str:
-    shown = ", ".join(names[:_SHOWN])
-    return shown + (f" and {len(names) - _SHOWN} more" if len(names) > _SHOWN else "")
-
-
-def _below(parents: np.ndarray, top: int) -> list[int]:
-    """Joints whose chain to the root passes through ``top`` (``top`` excluded)."""
-    chosen = []
-    for j in range(len(parents)):
-        p = parents[j]
-        while p >= 0 and p != top:
-            p = parents[p]
-        if p == top:
-            chosen.append(j)
-    return chosen
-
-
-def _role_names(skeleton: Skeleton) -> set[str]:
-    try:
-        return set(detect_roles(skeleton).index)
-    except RoleError as error:
-        return set(error.found)
-
-
-def skeleton_differences(character: Character, skeleton: Skeleton,
-                         tolerance_m: float = BONE_TOLERANCE_M) -> list[str]:
-    """Every way ``skeleton`` is not the character's: roles, joints, hierarchy, channels, bone lengths
-    below the pelvis (metres, at the character's scale). Empty when it fits."""
-    ref = character.skeleton
-    if ref.names != skeleton.names:
-        reasons = []
-        have, want = _role_names(skeleton), set(character.roles.index)
-        for what, names in (("missing roles", [r for r in character.roles.index if r not in have]),
-                            ("extra roles", sorted(have - want)),
-                            ("missing joints", [n for n in ref.names if n not in skeleton.names]),
-                            ("extra joints", [n for n in skeleton.names if n not in ref.names])):
-            if names:
-                reasons.append(f"{what}: {_listed(names)}")
-        return reasons or ["the joints are in another order than the character's"]
-    reasons = []
-    moved = [n for n, a, b in zip(ref.names, ref.parents, skeleton.parents) if a != b]
-    if moved:
-        reasons.append(f"joints under another parent: {_listed(moved)}")
-    rechanneled = [n for n, a, b in zip(ref.names, ref.channels, skeleton.channels) if a != b]
-    if rechanneled:
-        reasons.append(f"other channels on joints: {_listed(rechanneled)}")
-    if moved:
-        return reasons
-    scale = character.metres_per_unit
-    below = _below(ref.parents, character.roles["pelvis"])
-    ours, theirs = ref.bone_lengths()[below] * scale, skeleton.bone_lengths()[below] * scale
-    off = np.flatnonzero(np.abs(theirs - ours) > tolerance_m)
-    if off.size:
-        worst = off[np.argsort(-np.abs(theirs - ours)[off])]
-        bones = [f"{ref.names[below[i]]} {100 * theirs[i]:.1f} cm (character {100 * ours[i]:.1f} cm)" for i in worst]
-        reasons.append(f"{off.size} bone(s) differ by more than {100 * tolerance_m:g} cm: {_listed(bones)}")
-    return reasons
 
 
 def relative_path(folder: Path, file: Path) -> str:
@@ -142,18 +80,34 @@ def copy_into(folder: Path, file: Path) -> Path:
 
 
 @dataclass
+class FileCheck:
+    """One file as checked: its clip (None when refused, with `reason`), how it fits the character
+    (`fit.mapping` None on the character's own skeleton), and its joint names (for a role fix)."""
+
+    path: str
+    clip: MotionClip | None = None
+    reason: str = ""
+    fit: Fit | None = None
+    joints: list[str] = field(default_factory=list)
+
+
+@dataclass
 class ImportResult:
-    """What `import_motions` found: the clips to add, the refused files with why, reader warnings."""
+    """What `import_motions` found: the clips to add, the refused files with why, reader warnings,
+    and every file's check."""
 
     clips: list[MotionClip] = field(default_factory=list)
     errors: list[tuple[str, str]] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
     cancelled: bool = False
+    checks: list[FileCheck] = field(default_factory=list)
 
 
-def read_checked(project: Project, path: Path, character: Character | None) -> tuple[Motion, Character]:
-    """Load ``path`` and check it against ``character`` (None: it defines the project's character).
-    Raises BVHError for an unreadable file, ImportRefused for one that does not fit."""
+def read_checked(project: Project, path: Path, character: Character | None,
+                 overrides: dict[str, str] | None = None) -> tuple[Motion, Character, Fit]:
+    """Load ``path`` and check it against ``character`` (None: it defines the project's character),
+    its roles overridden by ``overrides`` (role -> joint name). Raises BVHError for an unreadable
+    file, ImportRefused for one that does not fit."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", bvh.BVHWarning)
         motion = bvh.load(path)
@@ -161,20 +115,22 @@ def read_checked(project: Project, path: Path, character: Character | None) -> t
         raise ImportRefused(path, ["the file has no frames"])
     if character is None:
         try:
-            return motion, make_character(project, motion.skeleton)
+            return motion, make_character(project, motion), Fit()
         except RoleError as error:
             raise ImportRefused(path, [str(error)]) from None
-    reasons = skeleton_differences(character, motion.skeleton)
-    if reasons:
-        raise ImportRefused(path, reasons)
-    return motion, character
+    result = fit(character, motion, overrides)
+    if not result.fits:
+        raise ImportRefused(path, result.reasons, result, motion.skeleton.names)
+    return motion, character, result
 
 
 def import_motions(project: Project, paths: Sequence[str | Path], copy: bool = False,
-                   progress: Callable[[int, Path], bool] | None = None) -> ImportResult:
+                   progress: Callable[[int, Path], bool] | None = None,
+                   overrides: Mapping[str, dict[str, str]] | None = None) -> ImportResult:
     """Check every file and make a MotionClip (trim: all frames) for those that fit; nothing is added
     to the project (push `import_command`). ``copy`` copies accepted files into ``motions/``.
-    ``progress(i, path)`` is called before file i; returning False stops (``cancelled``)."""
+    ``progress(i, path)`` is called before file i; returning False stops (``cancelled``).
+    ``overrides``: str(path) -> {role: joint name}, the roles the artist fixed in that file."""
     result = ImportResult()
     try:
         character = project_character(project)
@@ -186,23 +142,30 @@ def import_motions(project: Project, paths: Sequence[str | Path], copy: bool = F
         if progress is not None and not progress(i, path):
             result.cancelled = True
             break
+        roles = dict((overrides or {}).get(str(path), {}))
         try:
-            motion, character = read_checked(project, path, character)
+            motion, character, how = read_checked(project, path, character, roles)
             file = copy_into(project.folder, path) if copy else path
             clip_id = unique_id(path.stem, taken)
-            result.clips.append(MotionClip(id=clip_id, path=relative_path(project.folder, file),
-                                           trim=(0, motion.num_frames)))
+            clip = MotionClip(id=clip_id, path=relative_path(project.folder, file), trim=(0, motion.num_frames),
+                              joint_roles=roles)
         except ImportRefused as error:
-            result.errors.append((str(path), "; ".join(error.reasons)))
+            message = "; ".join(error.reasons)
+            result.errors.append((str(path), message))
+            result.checks.append(FileCheck(str(path), None, message, error.fit, error.joints))
             continue
         except bvh.BVHError as error:
             where = "" if error.line is None else f"line {error.line}: "
             result.errors.append((str(path), where + error.message))
+            result.checks.append(FileCheck(str(path), None, where + error.message))
             continue
         except OSError as error:
             result.errors.append((str(path), f"cannot copy: {error.strerror or error}"))
+            result.checks.append(FileCheck(str(path), None, f"cannot copy: {error.strerror or error}"))
             continue
         taken.append(clip_id)
+        result.clips.append(clip)
+        result.checks.append(FileCheck(str(path), clip, "", how, list(motion.skeleton.names)))
         result.warnings += [f"{path.name}: {w.split(': ', 1)[-1]}" for w in motion.warnings]
     return result
 

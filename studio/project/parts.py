@@ -51,6 +51,9 @@ class MotionClip:
     """"auto" or the body's facing yaw in degrees (0 = +Z, positive toward +X)."""
     label: str = checked(values.text, default="")
     notes: str = checked(values.text, default="")
+    joint_roles: dict[str, str] = checked(values.joint_roles, default_factory=dict)
+    """Role (`studio.motion.roles.ROLES`) -> joint name in this file, overriding the automatic role
+    finder where the file's skeleton is not the character's (project/fitting.py)."""
 
 
 @dataclass(frozen=True)

@@ -63,6 +63,7 @@ class Project:
     orientation_changed = Signal(str, object)
     label_changed = Signal(str, str)
     notes_changed = Signal(str, str)
+    motion_joint_role_changed = Signal(str, str, object)
     pose_example_added = Signal(int, PoseExample)
     pose_example_removed = Signal(int, PoseExample)
     pose_k_changed = Signal(int)
@@ -189,6 +190,12 @@ class Project:
 
     def set_notes(self, motion_id: str, notes: str) -> None:
         self._set_motion(motion_id, "notes", notes, self.notes_changed)
+
+    def set_motion_joint_role(self, motion_id: str, role: str, joint: str | None) -> None:
+        """Name the joint of the motion's file that plays ``role``; None gives the role back to the finder."""
+        index, clip = self._motion(motion_id)
+        self._set_item(clip, "joint_roles", role, joint, f"motions[{index}].joint_roles",
+                       lambda v: self.motion_joint_role_changed(motion_id, role, v))
 
     # --- pose model ----------------------------------------------------------------------------
 

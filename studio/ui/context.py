@@ -12,11 +12,10 @@ from PySide6.QtCore import QObject, QTimer, Signal
 
 from studio.model.character import Character
 from studio.model.pca import ModelError
-from studio.motion import bvh
 from studio.motion.motion import Motion
 from studio.project import Project, ProjectError, load_project, project_from_dict, project_to_dict, save_project
 from studio.project.autosave import discard_autosave
-from studio.project.build import BuiltProject, build_project
+from studio.project.build import BuiltProject, build_project, clip_motion
 from studio.project.controls_file import save_controls
 from studio.project.commands import Command
 from studio.project.errors import UnrecordedEdit
@@ -63,7 +62,6 @@ class ProjectContext(QObject):
         self._character: Character | None = None
         self._anchors: dict | None = None  # the last build's components, DOFs and signs (continuity.py)
         self._earlier: dict = {}  # every anchor this session built, by its inputs' key: undo restores
-        self._motions: dict[Path, tuple[float, Motion]] = {}
         self._positions: tuple = (None, None, None)
         self._rebuild_timer = QTimer(self, singleShot=True, interval=self.REBUILD_DELAY_MS)
         self._rebuild_timer.timeout.connect(self._rebuild_in_background)
@@ -171,17 +169,17 @@ class ProjectContext(QObject):
         return self._character
 
     def motion(self, motion_id: str) -> Motion:
-        """The motion file of clip ``motion_id``, read once (again when the file changes); raises BVHError."""
-        path = self.project.motion_path(motion_id)
-        mtime = path.stat().st_mtime if path.exists() else -1.0
-        cached = self._motions.get(path)
-        if cached is None or cached[0] != mtime:
-            self._motions[path] = (mtime, bvh.load(path))
-        return self._motions[path][1]
+        """Clip ``motion_id``'s motion on the character's skeleton: its file's, mapped by its joint roles
+        where it is another skeleton (read once, again when the file changes). Raises BVHError for a bad
+        file, ModelError (a ValueError) for one that does not fit or a project without a character."""
+        character = self.character
+        if character is None:
+            raise ModelError("the project's character cannot be read")
+        return clip_motion(self.project, motion_id, character)
 
     def positions(self, motion_id: str) -> np.ndarray:
         """(F, J, 3) world joint positions in metres, y up, of every frame of the clip's file (the
-        character's forward kinematics); raises BVHError. Kept for the last motion asked."""
+        character's forward kinematics); raises as `motion` does. Kept for the last motion asked."""
         motion, character = self.motion(motion_id), self.character
         cached_motion, cached_character, positions = self._positions
         if cached_motion is not motion or cached_character is not character:

@@ -6,7 +6,6 @@ from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QSplitter, QVBoxLayout, QWidget
 
 from studio.model.character import Character, local_frame
-from studio.motion.bvh import BVHError
 
 from .context import ProjectContext
 from .proposal_bar import ProposalBar
@@ -75,7 +74,7 @@ class EditorTab(QWidget):
         try:
             positions = self.context.positions(motion_id)
             motion = self.context.motion(motion_id)
-        except (BVHError, OSError) as error:
+        except (ValueError, OSError) as error:  # BVHError, or a file that does not fit the character
             self.figure.set_visible(False)
             self.context.message.emit(str(error))
             return

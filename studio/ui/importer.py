@@ -1,5 +1,7 @@
 """Importing motion files from the GUI (file dialog or drops): a progress dialog for many or long
-files, one undoable step for what fits, one error dialog naming every refused file and why."""
+files; files of another skeleton go through the import dialog (their joint mapping, what is left
+out, roles the artist can fix); one undoable step for what fits, one error dialog naming every
+unreadable file and why."""
 from __future__ import annotations
 
 from collections.abc import Sequence
@@ -8,7 +10,15 @@ from pathlib import Path
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QApplication, QMessageBox, QProgressDialog, QWidget
 
-from studio.project.importing import ImportResult, import_command, import_motions
+from studio.project.importing import (
+    FileCheck,
+    ImportResult,
+    copy_into,
+    import_command,
+    import_motions,
+    relative_path,
+    unique_id,
+)
 
 from .context import ProjectContext
 
@@ -25,7 +35,9 @@ def _total_bytes(paths: Sequence[Path]) -> int:
 
 def import_files(context: ProjectContext, paths: Sequence[str | Path], parent: QWidget | None,
                  copy: bool = False) -> ImportResult:
-    """Check and import ``paths`` into the open project; selects the first imported motion."""
+    """Check ``paths`` against the open project; import what fits at once, or, when a file is of
+    another skeleton, once the import dialog (left open, a child of ``parent``) is accepted. Selects
+    the first imported motion; ``copy`` copies the imported files into the project's motions/."""
     paths = [Path(p) for p in paths]
     dialog = None
     if len(paths) >= PROGRESS_FILES or _total_bytes(paths) >= PROGRESS_BYTES:
@@ -40,17 +52,53 @@ def import_files(context: ProjectContext, paths: Sequence[str | Path], parent: Q
         QApplication.processEvents()
         return not dialog.wasCanceled()
 
-    result = import_motions(context.project, paths, copy, progress if dialog else None)
+    result = import_motions(context.project, paths, False, progress if dialog else None)
     if dialog is not None:
         dialog.setValue(len(paths))
         dialog.close()
-    if result.clips and context.push(import_command(context.project, result.clips)):
-        context.select_motion(result.clips[0].id)
-    done = f"Imported {len(result.clips)} of {len(paths)} motion file(s)"
-    notes = [f"{len(result.errors)} refused"] * bool(result.errors) + result.warnings
-    context.message.emit(done + (": " + "; ".join(notes) if notes else ""))
-    if result.errors:
-        listing = "\n\n".join(f"{path}\n    {reason}" for path, reason in result.errors)
+    unreadable = [(c.path, c.reason) for c in result.checks if c.clip is None and not c.joints]
+    if unreadable:
+        listing = "\n\n".join(f"{path}\n    {reason}" for path, reason in unreadable)
         QMessageBox.critical(parent, "Motions not imported",
-                             f"{len(result.errors)} file(s) could not be imported:\n\n{listing}")
+                             f"{len(unreadable)} file(s) could not be imported:\n\n{listing}")
+    readable = [c for c in result.checks if c.joints or c.clip is not None]
+    if any(c.clip is None or (c.fit is not None and c.fit.mapping is not None) for c in readable):
+        from .import_dialog import ImportDialog
+
+        choice = ImportDialog(context, readable, parent)
+        choice.accepted.connect(lambda: _commit(context, choice.accepted_checks(), copy, len(paths), result.warnings,
+                                                parent))
+        choice.finished.connect(choice.deleteLater)
+        choice.open()
+        return result
+    _commit(context, readable, copy, len(paths), result.warnings, parent)
     return result
+
+
+def _commit(context: ProjectContext, checks: Sequence[FileCheck], copy: bool, asked: int, warnings: list[str],
+            parent: QWidget | None) -> None:
+    """Add the clips of the accepted checks as one undoable step (copied into motions/ if ``copy``)."""
+    project, clips = context.project, []
+    taken = [clip.id for clip in project.motions]
+    errors = []
+    for check in checks:
+        if check.clip is None:
+            continue
+        clip = check.clip
+        try:
+            if copy:
+                clip.path = relative_path(project.folder, copy_into(project.folder, Path(check.path)))
+        except OSError as error:
+            errors.append((check.path, f"cannot copy: {error.strerror or error}"))
+            continue
+        clip.id = unique_id(Path(check.path).stem, taken)
+        taken.append(clip.id)
+        clips.append(clip)
+    if clips and context.push(import_command(project, clips)):
+        context.select_motion(clips[0].id)
+    refused = asked - len(clips)
+    notes = [f"{refused} refused"] * bool(refused) + warnings
+    context.message.emit(f"Imported {len(clips)} of {asked} motion file(s)" + (": " + "; ".join(notes) if notes else ""))
+    if errors:
+        listing = "\n\n".join(f"{path}\n    {reason}" for path, reason in errors)
+        QMessageBox.critical(parent, "Motions not imported", f"{len(errors)} file(s) could not be copied:\n\n{listing}")

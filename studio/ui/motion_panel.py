@@ -10,7 +10,6 @@ from PySide6.QtWidgets import (QButtonGroup, QCheckBox, QDial, QFormLayout, QGro
                                QRadioButton, QSpinBox, QTreeWidgetItem, QVBoxLayout, QWidget)
 
 from studio.model.character import facing_yaw
-from studio.motion.bvh import BVHError
 from studio.project import commands
 
 from .context import ProjectContext
@@ -62,7 +61,7 @@ class OrientationBox(QWidget):
         character = self.context.character
         try:
             positions = self.context.positions(clip.id)[clip.trim[0]]
-        except (BVHError, OSError, IndexError):
+        except (ValueError, OSError, IndexError):  # BVHError, or a file that does not fit
             return 0.0
         return math.degrees(facing_yaw(character, positions))
 

@@ -9,7 +9,6 @@ import pyqtgraph as pg
 from PySide6.QtCore import QElapsedTimer, QSignalBlocker, Qt, QTimer
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSpinBox, QStyle, QVBoxLayout, QWidget
 
-from studio.motion.bvh import BVHError
 from studio.project import commands
 
 from .context import ProjectContext
@@ -136,7 +135,7 @@ class TimelineView(QWidget):
             return
         try:
             positions = self.context.positions(motion_id)
-        except (BVHError, OSError):  # an unreadable file: the viewport says why
+        except (ValueError, OSError):  # an unreadable file, or one that does not fit: the viewport says why
             return self._on_motion_selected(None)
         frame_time = self.context.motion(motion_id).frame_time
         speed = np.linalg.norm(np.diff(positions, axis=0), axis=-1).mean(axis=1) / frame_time

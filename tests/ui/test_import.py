@@ -1,13 +1,15 @@
 """Importing motions in the window: the file dialog and drops take the same path; one undoable step;
-a corrupted file or another skeleton shows an error naming the file and leaves the project as it was."""
+a corrupted file shows an error naming the file, another body is refused in the import dialog, and
+both leave the project as it was."""
 from __future__ import annotations
 
 from PySide6.QtCore import QMimeData, QPointF, Qt, QUrl
 from PySide6.QtGui import QDragEnterEvent, QDropEvent
-from PySide6.QtWidgets import QApplication, QProgressDialog
+from PySide6.QtWidgets import QApplication, QDialogButtonBox, QProgressDialog
 from window_helpers import dialogs, folder, settings_file, window  # noqa: F401
 
 from studio.project import project_to_dict
+from studio.ui.import_dialog import ImportDialog
 
 KICK = "bandai/kick/dataset-1_kick_normal_001.bvh"
 CMU = "cmu/jump/01_01.bvh"
@@ -47,12 +49,15 @@ def test_a_corrupted_file_and_a_cmu_file_are_refused_and_change_nothing(window, 
     window.import_action.trigger()
     title, text = dialogs.errors[-1]
     assert title == "Motions not imported" and str(bad) in text and "line 201" in text
-    window.import_files([data_dir / CMU])
-    title, text = dialogs.errors[-1]
-    assert str(data_dir / CMU) in text and "missing joints: joint_Root" in text and "extra joints: LHipJoint" in text
+    window.import_files([data_dir / CMU])  # another body: the import dialog says why, Cancel leaves all as it was
+    [choice] = window.findChildren(ImportDialog)
+    assert choice.files.item(0).text() == "✗ 01_01.bvh — refused"
+    assert "its body differs from the character's: the spine (Hips → Spine1)" in choice.summary.text()
+    assert not choice.buttons.button(QDialogButtonBox.StandardButton.Ok).isEnabled()
+    choice.reject()
     assert project_to_dict(window.context.project) == before
     assert len(window.context.undo.stack) == 0 and not window.isWindowModified()
-    assert window.statusBar().currentMessage() == "Imported 0 of 1 motion file(s): 1 refused"
+    assert window.statusBar().currentMessage() == "Imported 0 of 1 motion file(s): 1 refused"  # the corrupted one
 
 
 def test_dropped_files_import_through_the_same_path_with_progress(window, folder, dialogs, data_dir):
@@ -66,13 +71,17 @@ def test_dropped_files_import_through_the_same_path_with_progress(window, folder
     drop = QDropEvent(QPointF(50, 50), Qt.DropAction.CopyAction, mime, Qt.MouseButton.LeftButton,
                       Qt.KeyboardModifier.NoModifier)
     QApplication.sendEvent(window, drop)
+    [choice] = window.findChildren(ImportDialog)  # the CMU file is refused there, the other two wait for OK
+    assert [choice.files.item(i).text() for i in range(3)] == [
+        "✓ dataset-1_kick_normal_001.bvh — the character's skeleton", "✗ 01_01.bvh — refused",
+        "✓ dataset-1_bow_old_001.bvh — the character's skeleton"]
+    choice.accept()
     project = window.context.project
     assert [c.id for c in project.motions[-2:]] == ["dataset-1_kick_normal_001", "dataset-1_bow_old_001"]
     assert window.context.undo.stack.undo_text() == "Import 2 motions"
     [progress] = window.findChildren(QProgressDialog)
     assert progress.maximum() == 3 and progress.labelText() == f"Reading {files[2].name} (3 of 3)"
-    [(title, text)] = dialogs.errors
-    assert str(data_dir / CMU) in text and str(data_dir / KICK) not in text
+    assert dialogs.errors == []
 
 
 def test_a_text_file_is_not_taken(window, folder, tmp_path):

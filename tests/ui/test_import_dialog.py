@@ -1,0 +1,85 @@
+"""The import dialog on a project of CMU-bodied Xia files: a CMU file of other finger joints is shown
+mapped role by role with what is left out, the artist fixes a role, OK imports it as one undoable
+step; a file of another body is refused with its reason."""
+from __future__ import annotations
+
+import os
+
+import pytest
+from PySide6.QtWidgets import QComboBox, QDialogButtonBox
+from window_helpers import dialogs, settings_file, window  # noqa: F401
+
+from studio.project import Project, UndoStack, project_to_dict, save_project
+from studio.project.importing import import_command, import_motions
+from studio.ui.import_dialog import ImportDialog
+
+XIA = ["cmu/walk/xia_neutral_01_000.bvh", "cmu/walk/xia_sexy_01_000.bvh"]
+CMU = "cmu/jump/01_01.bvh"
+
+
+@pytest.fixture
+def xia_folder(data_dir, tmp_path):
+    project = Project(folder=tmp_path)
+    UndoStack().push(import_command(project, import_motions(project, [data_dir / f for f in XIA]).clips))
+    save_project(project)
+    return tmp_path
+
+
+def _dialog(window, qtbot, paths) -> ImportDialog:
+    window.import_files(paths)
+    qtbot.waitUntil(lambda: len(window.findChildren(ImportDialog)) == 1)
+    return window.findChildren(ImportDialog)[0]
+
+
+def _row(choice: ImportDialog, role: str) -> int:
+    return next(i for i in range(choice.table.rowCount()) if choice.table.item(i, 0).text() == role)
+
+
+def test_a_cmu_file_is_shown_mapped_and_imported_with_a_fixed_role(window, qtbot, xia_folder, data_dir, dialogs):
+    window.open_project(xia_folder)
+    window.show()
+    choice = _dialog(window, qtbot, [data_dir / CMU])
+    assert choice.files.item(0).text() == "✓ 01_01.bvh — mapped by joint roles"
+    assert "not the character's own skeleton: missing joints: LeftHandIndex1, RightHandIndex1" in choice.summary.text()
+    hand = _row(choice, "hand l")
+    combo: QComboBox = choice.table.cellWidget(hand, 1)
+    assert combo.currentText() == "LeftHand (found)"
+    assert choice.table.item(hand, 2).text() == "LeftHand"
+    assert choice.left_out.text() == (
+        "Left out of the file: LeftFingerBase, LFingers, LThumb, RightFingerBase, RFingers, RThumb.\n"
+        "The character's joints kept at rest: LeftFingerBase, LeftHandIndex1, LThumb, RightFingerBase, "
+        "RightHandIndex1, RThumb.")
+    qtbot.waitExposed(choice)
+    choice.grab().save(os.environ.get("STUDIO_SCREENSHOT_DIR", str(xia_folder)) + "/import_dialog.png")
+    with qtbot.waitSignal(choice.rechecked):
+        combo.setCurrentText("LeftFingerBase")  # the artist's fix: the hand role on the finger base
+    hand = _row(choice, "hand l")
+    assert choice.table.cellWidget(hand, 1).currentText() == "LeftFingerBase"
+    assert "LeftFingerBase" not in choice.left_out.text().split("\n")[0]
+    ok = choice.buttons.button(QDialogButtonBox.StandardButton.Ok)
+    assert ok.text() == "Import 1 motion(s)" and ok.isEnabled()
+    ok.click()
+    project = window.context.project
+    clip = project.motions[-1]
+    assert (clip.id, clip.joint_roles) == ("01_01", {"hand_l": "LeftFingerBase"})
+    assert window.context.current_motion == "01_01" and window.undo_action.text() == "Undo Add motion 01_01"
+    assert window.context.positions("01_01").shape == (2752, 31, 3)  # on the character's skeleton
+    window.undo_action.trigger()
+    assert [c.id for c in project.motions] == ["xia_neutral_01_000", "xia_sexy_01_000"]
+    assert dialogs.errors == []
+
+
+def test_another_body_is_refused_with_its_reason_and_cancel_changes_nothing(window, qtbot, xia_folder, data_dir):
+    window.open_project(xia_folder)
+    before = project_to_dict(window.context.project)
+    choice = _dialog(window, qtbot, [data_dir / "other-skeletons/test_freebvh.bvh",
+                                     data_dir / "other-skeletons/cmu-3dsmax_131_03.bvh"])
+    assert [choice.files.item(i).text() for i in range(2)] == ["✗ test_freebvh.bvh — refused",
+                                                              "✓ cmu-3dsmax_131_03.bvh — mapped by joint roles"]
+    assert "its body differs from the character's: the spine (mixamorig:Hips → mixamorig:Spine2) is 0.426" \
+        in choice.summary.text()
+    choice.files.setCurrentRow(1)
+    assert choice.table.cellWidget(_row(choice, "neck"), 1).currentText() == "lowerneck (found)"
+    assert choice.buttons.button(QDialogButtonBox.StandardButton.Ok).text() == "Import 1 motion(s)"
+    choice.reject()
+    assert project_to_dict(window.context.project) == before and not window.isWindowModified()
