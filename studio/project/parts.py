@@ -13,9 +13,10 @@ from .errors import ProjectError
 from .values import ACTION_DOFS, POSE_DOFS, SELECTION_BASES, Checker, sub
 
 
-def checked(check: Checker, **options: Any) -> Any:
-    """A dataclass field that is read from and written to project.json through ``check``."""
-    return field(metadata={"check": check}, **options)
+def checked(check: Checker, omit_empty: bool = False, **options: Any) -> Any:
+    """A dataclass field that is read from and written to project.json through ``check``;
+    ``omit_empty``: not written while empty (files without it stay readable by older studios)."""
+    return field(metadata={"check": check, "omit_empty": omit_empty}, **options)
 
 
 def part(cls: type) -> Checker:
@@ -51,7 +52,7 @@ class MotionClip:
     """"auto" or the body's facing yaw in degrees (0 = +Z, positive toward +X)."""
     label: str = checked(values.text, default="")
     notes: str = checked(values.text, default="")
-    joint_roles: dict[str, str] = checked(values.joint_roles, default_factory=dict)
+    joint_roles: dict[str, str] = checked(values.joint_roles, omit_empty=True, default_factory=dict)
     """Role (`studio.motion.roles.ROLES`) -> joint name in this file, overriding the automatic role
     finder where the file's skeleton is not the character's (project/fitting.py)."""
 
@@ -143,7 +144,8 @@ def check_field(cls: type, name: str, value: Any, at: str) -> Any:
 
 def to_dict(obj: Any) -> dict[str, Any]:
     """The JSON object of a part: a deep copy, tuples as lists."""
-    return {name: _plain(getattr(obj, name)) for name in _specs(type(obj))}
+    return {name: _plain(getattr(obj, name)) for name, spec in _specs(type(obj)).items()
+            if getattr(obj, name) or not spec.metadata["omit_empty"]}
 
 
 def _plain(value: Any) -> Any:
