@@ -106,9 +106,9 @@ def local_frame(
 def character_of(motion: Motion, sample_frames: int = 24) -> Character:
     """The character of a motion file outside any project: joint roles detected (left and right
     from `sample_frames` evenly spread frames where the names do not tell) and the scale estimated
-    from the legs. Raises RoleError when the roles are not found."""
+    from the legs; its rig measured on the motion's frames. Raises RoleError when the roles are not found."""
     frames = np.linspace(0, motion.num_frames - 1, min(sample_frames, motion.num_frames)).round().astype(int)
     sample = Motion(motion.skeleton, motion.translations[frames], motion.euler[frames], motion.frame_time)
     positions = sample.global_positions() if motion.num_frames else None
     roles = detect_roles(motion.skeleton, positions=positions)
-    return Character(motion.skeleton, roles, estimate_scale(motion.skeleton, roles).metres_per_unit)
+    return Character(motion.skeleton, roles, estimate_scale(motion.skeleton, roles).metres_per_unit, motion)
