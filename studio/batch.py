@@ -20,7 +20,8 @@ def _load_built(project: Path):
 
 
 def build(project: Path, as_json: bool = False) -> int:
-    """Build every model and print the report; exit 1 with the reason when one cannot be built."""
+    """Build every model and print the report; exit 1 with the reason when one cannot be built (also
+    when a model is left out or built without some poses because a motion file is not found)."""
     try:
         report = _load_built(project).report()
     except (ValueError, OSError) as error:
@@ -28,7 +29,7 @@ def build(project: Path, as_json: bool = False) -> int:
         return 1
     if as_json:
         print(json.dumps(report, indent=2))
-        return 0
+        return 1 if report["skipped"] else 0
     print(f"character: {report['character']['joints']} joints, {report['character']['metres_per_unit']} m per unit, "
           f"{report['character']['features']} features")
     models = [("pose model", report["pose_model"])] + [(a["name"], a) for a in report["action_models"]]
@@ -39,7 +40,9 @@ def build(project: Path, as_json: bool = False) -> int:
         for c in model["components"]:
             print(f"  {c['component']:>3} {100 * c['explained_variance']:>7.2f} {c['hand_dof'] or '-':<13} "
                   f"{c['w_min']:>8.3f} {c['w_max']:>8.3f} {c['com_shift_m']:>7.3f}")
-    return 0
+    for name, why in report["skipped"].items():
+        print(f"studio build: {name}: {why}", file=sys.stderr)
+    return 1 if report["skipped"] else 0
 
 
 def _is_controls_file(path: Path) -> bool:

@@ -1,6 +1,8 @@
 """`studio build`: the report's numbers, and a clear failure."""
 import json
 
+import numpy as np
+
 from studio.cli import main
 
 
@@ -31,3 +33,23 @@ def test_a_model_that_cannot_be_built_exits_non_zero(small_project, tmp_path, ca
     (tmp_path / "project.json").write_text(json.dumps(data))  # same depth: the relative paths still resolve
     assert main(["build", str(tmp_path)]) == 1
     assert "pose model: needs at least 2 example poses, has 1" in capsys.readouterr().err
+
+
+def test_missing_files_leave_out_the_models_that_need_them_and_the_rest_build(small_project, tmp_path, capsys):
+    from studio.project import load_project
+
+    data = json.loads((small_project / "project.json").read_text())
+    clips = {clip["id"]: clip for clip in data["motions"]}
+    clips["walk1"]["path"] = "moved/dataset-1_walk_active_001.bvh"  # a walk example
+    clips["pose3"]["path"] = "moved/dataset-1_bow_chimpira_001.bvh"  # one of the 12 example poses
+    (tmp_path / "project.json").write_text(json.dumps(data))
+    built = load_project(tmp_path).build()
+    assert [a.name for a in built.actions] == ["jab", "turn"] and len(built.selection) == 2
+    assert built.skipped["walk"] == "not built: file not found for walk1 (moved/dataset-1_walk_active_001.bvh)"
+    assert len(built.pose_examples) == 11
+    assert built.skipped["pose model"].startswith("built without 1 of its 12 example poses: file not found for pose3")
+    np.testing.assert_array_equal(built.selection.positions, [(-0.5, 0.0), (0.5, 0.8)])
+    assert main(["build", str(tmp_path)]) == 1  # the report, and why it is not whole
+    captured = capsys.readouterr()
+    assert "jab: 3 examples" in captured.out and "walk: 3 examples" not in captured.out
+    assert "studio build: walk: not built: file not found for walk1" in captured.err

@@ -7,6 +7,7 @@ import pytest
 
 from studio.project import Project, ProjectError, load_project, project_to_dict, save_project
 from studio.project import store
+from studio.project.references import missing_motions
 
 V1 = Path(__file__).parent / "data" / "project_v1"
 
@@ -169,18 +170,16 @@ def _write(folder: Path, data: dict) -> Path:
     return file
 
 
-def test_missing_motion_and_skeleton_files_are_named(tmp_path, saved):
+def test_a_project_with_missing_files_opens_and_names_them(tmp_path, saved):
     data = json.loads(saved.read_text())
     data["motions"][4]["path"] = "motions/gone.bvh"
-    saved.write_text(json.dumps(data))
-    with pytest.raises(ProjectError) as caught:
-        load_project(saved)
-    assert caught.value.field == "motions[4].path"
-    assert str(caught.value) == f"{saved}: motions[4].path: file not found: {saved.parent.absolute() / 'motions/gone.bvh'}"
     data["character"]["skeleton"] = "skel.bvh"
     saved.write_text(json.dumps(data))
-    with pytest.raises(ProjectError, match=r"character\.skeleton: file not found: .*skel\.bvh$"):
-        load_project(saved)
+    project = load_project(saved)  # opens: the motion list marks it, the build says what it leaves out
+    assert missing_motions(project) == [project.motions[4].id]
+    assert project.character.skeleton == "skel.bvh"
+    save_project(project)  # the paths are kept as they are
+    assert json.loads(saved.read_text())["motions"][4]["path"] == "motions/gone.bvh"
 
 
 def test_unreadable_and_malformed_files_are_named(tmp_path):
@@ -198,12 +197,7 @@ def test_unreadable_and_malformed_files_are_named(tmp_path):
 
 
 def test_save_refuses_what_load_would_refuse_before_touching_the_disk(tmp_path, data_dir):
-    project = load_project(V1)  # its ../../../../shared paths do not reach shared/ from tmp_path
-    with pytest.raises(ProjectError) as caught:
-        save_project(project, tmp_path / "elsewhere")
-    assert caught.value.field == "character.skeleton"
-    assert not (tmp_path / "elsewhere").exists()
-    assert project.folder == V1.absolute()
+    project = load_project(V1)
     project.motions[0].trim = (40, 52)  # bypassing the mutators: key frame 30 falls outside
     with pytest.raises(ProjectError, match=r"project\.json: motions\[0\]\.key_frame: expected a frame in the trim"):
         save_project(project)

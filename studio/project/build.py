@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import hashlib
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Any
 
@@ -27,7 +27,7 @@ from studio.runtime.pipeline import InputSettings
 
 from .controls_file import read_anchors
 from .fitting import on_character
-from .references import check_trim
+from .references import check_trim, missing_motions
 
 POSE_ANCHOR = "pose model"
 """The pose model's key among the anchors (the action models go by their names)."""
@@ -49,6 +49,7 @@ class BuiltProject:
     round_trip_mm: dict[str, float]
     capture_fps: float  # the frame rate of the project's motions (their median), a take's default
     keys: dict[str, str]  # per model (POSE_ANCHOR, action names): what it was built from (input_key)
+    skipped: dict[str, str] = field(default_factory=dict)  # model (POSE_ANCHOR, action names) -> what was left out
 
     def action(self, name: str) -> ActionModel:
         return next(a for a in self.actions if a.name == name)
@@ -71,7 +72,8 @@ class BuiltProject:
         return HandDriver(controller, self.calibration, self.input_settings)
 
     def report(self) -> dict[str, Any]:
-        """Per model and component: explained variance, hand DOF, w_min, w_max, ΔC (m); round trip (mm)."""
+        """Per model and component: explained variance, hand DOF, w_min, w_max, ΔC (m); round trip (mm);
+        what was left out (`skipped`)."""
         def components(model):
             return [{
                 "component": j,
@@ -93,6 +95,7 @@ class BuiltProject:
                 "moves_body": a.moves_body, "components": components(a), "dropped": a.pca.dropped,
                 "round_trip_max_mm": self.round_trip_mm[a.name],
             } for a in self.actions],
+            "skipped": dict(self.skipped),
         }
 
 
@@ -159,7 +162,8 @@ def project_character(project) -> Character | None:
     if spec.skeleton is not None:
         motion = _load_file(project.path(spec.skeleton))
     elif project.motions:
-        motion = _Motions(project).file(project.motions[0].id)
+        present = [clip.id for clip in project.motions if project.motion_path(clip.id).is_file()]
+        motion = _Motions(project).file((present or [project.motions[0].id])[0])
     else:
         return None
     try:
@@ -189,6 +193,8 @@ def build_project(project, progress: Callable[[float, str], None] | None = None,
                   anchors: Mapping[str, Anchor] | None = None,
                   earlier: Mapping[str, Anchor] | None = None) -> BuiltProject:
     """Build every model of `project`; a model that cannot be built raises ModelError naming it.
+    An action model with a motion file not found is left out, and the pose model built without its
+    poses from such files; `BuiltProject.skipped` says which and why.
 
     The reference rotations of the feature space are fitted to the pose model's examples alone, so
     an edit of an action model or a trim never moves the pose model, nor one action model another.
@@ -208,18 +214,25 @@ def build_project(project, progress: Callable[[float, str], None] | None = None,
     if character is None:
         raise ModelError("the project has no skeleton and no motions")
     motions = _Motions(project, character)
+    missing = set(missing_motions(project))
+    skipped = _skipped(project, missing)
     frame_times = []
     for i, clip in enumerate(project.motions):
+        if clip.id in missing:
+            continue
         motion = motions(clip.id)  # on the character's skeleton, or ModelError naming the clip
         check_trim(clip, motion.num_frames, f"motions[{i}].trim")  # the file may have changed since loading
         frame_times.append(motion.frame_time)
 
     pose_samples = []
     for example in project.pose_model.examples:
+        if example.motion in missing:
+            continue
         clip = project.motion(example.motion)
         pose_samples.append(_local(character, motions(clip.id), clip, np.array([example.frame]), example.frame))
     action_samples = {}
-    for spec in project.action_models:
+    specs = [spec for spec in project.action_models if spec.name not in skipped]
+    for spec in specs:
         clips = [project.motion(i) for i in spec.examples]
         action_samples[spec.name] = [
             (clip, _local(character, motions(clip.id), clip, np.arange(*clip.trim), clip.trim[0])) for clip in clips
@@ -239,8 +252,8 @@ def build_project(project, progress: Callable[[float, str], None] | None = None,
     round_trip = {"pose model": _round_trip_mm(features, pose_features, pose_positions)}
 
     actions = []
-    for i, spec in enumerate(project.action_models):
-        report(0.4 + 0.6 * i / max(1, len(project.action_models)), f"building action model {spec.name!r}")
+    for i, spec in enumerate(specs):
+        report(0.4 + 0.6 * i / max(1, len(specs)), f"building action model {spec.name!r}")
         examples, errors = [], []
         for clip, (p, w, lrot) in action_samples[spec.name]:
             if clip.key_frame is None:
@@ -260,8 +273,8 @@ def build_project(project, progress: Callable[[float, str], None] | None = None,
             anchor(spec.name, key)))
         round_trip[spec.name] = max(errors)
 
-    radii = [None if spec.radius == "auto" else float(spec.radius) for spec in project.action_models]
-    selection = SelectionSpace(np.array([spec.position for spec in project.action_models], dtype=float).reshape(-1, 2),
+    radii = [None if spec.radius == "auto" else float(spec.radius) for spec in specs]
+    selection = SelectionSpace(np.array([spec.position for spec in specs], dtype=float).reshape(-1, 2),
                                radii, project.performance.selection_basis)
     perf = project.performance
     settings = ControllerSettings(perf.execution_speed, perf.transition_in, perf.transition_out)
@@ -269,7 +282,21 @@ def build_project(project, progress: Callable[[float, str], None] | None = None,
     calibration = Calibration.from_dict(perf.calibration)
     report(1.0, "built")
     return BuiltProject(character, features, pose, tuple(actions), selection, settings, input_settings,
-                        calibration, pose_features, round_trip, capture_fps(frame_times), keys)
+                        calibration, pose_features, round_trip, capture_fps(frame_times), keys, skipped)
+
+
+def _skipped(project, missing: set[str]) -> dict[str, str]:
+    """What a build leaves out for the motions in ``missing``: model (or "pose model") -> why."""
+    def files(ids) -> str:
+        return ", ".join(f"{i} ({project.motion(i).path})" for i in ids)
+
+    skipped = {spec.name: f"not built: file not found for {files(m for m in spec.examples if m in missing)}"
+               for spec in project.action_models if missing & set(spec.examples)}
+    poses = [e.motion for e in project.pose_model.examples if e.motion in missing]
+    if poses:
+        skipped[POSE_ANCHOR] = (f"built without {len(poses)} of its {len(project.pose_model.examples)} example "
+                                f"poses: file not found for {files(dict.fromkeys(poses))}")
+    return skipped
 
 
 def capture_fps(frame_times: list[float]) -> float:

@@ -62,18 +62,21 @@ def resolve(folder: Path, relative: str) -> Path:
     return Path(os.path.normpath(folder / relative))
 
 
+def missing_motions(project: Project) -> list[str]:
+    """Ids of the motions whose file is not found from the project's folder (the project opens and
+    the models that need them are not built; `relocate.locate` points them at their new place)."""
+    return [clip.id for clip in project.motions if not project.path(clip.path).is_file()]
+
+
 def check_files(project: Project, folder: Path) -> None:
-    """Raise `ProjectError` where the skeleton or a motion file is missing under ``folder``, or a
-    motion's trim runs past its file's last frame (a file whose header cannot be read is left to
-    the build to report)."""
-    paths = [("character.skeleton", project.character.skeleton)]
-    paths += [(f"motions[{i}].path", clip.path) for i, clip in enumerate(project.motions)]
-    for at, path in paths:
-        if path is not None and not resolve(folder, path).is_file():
-            raise ProjectError(f"file not found: {resolve(folder, path)}", field=at)
+    """Raise `ProjectError` where a motion's trim runs past its file's last frame. A file not found
+    is no error (`missing_motions` names it), nor one whose header cannot be read (the build says)."""
     for i, clip in enumerate(project.motions):
         path = resolve(folder, clip.path)
-        stat = path.stat()
+        try:
+            stat = path.stat()
+        except OSError:
+            continue
         try:
             frames = _frame_count(str(path), stat.st_mtime_ns, stat.st_size)
         except BVHError:

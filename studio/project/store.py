@@ -94,8 +94,9 @@ def _line_too_deep(text: str) -> int:
 
 def save_project(project: Project, path: str | Path | None = None) -> Path:
     """Write ``project`` to ``path`` (a folder or its project.json; default: the project's folder) and
-    make that its folder. Refuses (before touching the disk) what `load_project` would refuse there;
-    the write is atomic, so a failed save leaves the old file as it was. Returns the file written."""
+    make that its folder. Refuses (before touching the disk) what `load_project` would refuse there
+    (a file not found is not refused: its path is kept, and the project opens with it marked); the
+    write is atomic, so a failed save leaves the old file as it was. Returns the file written."""
     if path is None and project.folder is None:
         raise ProjectError("the project has no folder yet: give save_project a path")
     file = project_file(project.folder if path is None else path)

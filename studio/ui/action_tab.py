@@ -210,8 +210,10 @@ class ActionModelTab(QWidget):
         model = self.model
         self.setEnabled(model is not None)
         if model is None:
-            self.title.setText(f"No action model named {self.model_name!r}")
-            self.statement.clear()
+            built = self.context.built
+            why = built.skipped.get(self.model_name) if built is not None else None
+            self.title.setText(f"<b>{self.model_name}</b>: {why}" if why else f"No action model named {self.model_name!r}")
+            self.statement.setText("Right-click its red motions in the motion list ▸ Locate File…" if why else "")
             return
         project = self.context.project
         spec = project.action_model(self.model_name)

@@ -117,7 +117,9 @@ class MainWindow(QMainWindow):
         self.import_action = self._action(file, "&Import Motions…", self.import_dialog, "Ctrl+I")
         self.copy_action = self._action(file, "Copy Imported Files into the Project", None)
         self.copy_action.setCheckable(True)
-        self.copy_action.setChecked(self.settings.value(COPY_KEY, False, type=bool))
+        self.copy_action.setToolTip("Copy imported BVH files into the project's motions/ folder (off: refer to "
+                                    "them where they are)")
+        self.copy_action.setChecked(self.settings.value(COPY_KEY, True, type=bool))
         self.copy_action.toggled.connect(lambda on: self.settings.setValue(COPY_KEY, on))
         file.addSeparator()
         self._action(file, "&Quit", self.close, QKeySequence.StandardKey.Quit)
@@ -282,8 +284,10 @@ class MainWindow(QMainWindow):
 
     def _on_built(self) -> None:
         built = self.context.built
-        self.build_label.setText(f"built: pose model k={built.pose.k}, {len(built.actions)} action model(s)")
-        self.build_label.setToolTip("")
+        left_out = [name for name in built.skipped if name != "pose model"]
+        self.build_label.setText(f"built: pose model k={built.pose.k}, {len(built.actions)} action model(s)"
+                                 + (f"; {len(left_out)} not built (files not found)" if left_out else ""))
+        self.build_label.setToolTip("\n".join(f"{name}: {why}" for name, why in built.skipped.items()))
 
     def _on_build_failed(self, message: str) -> None:
         stale = " (showing the last built models)" if self.context.built is not None else ""

@@ -1,17 +1,22 @@
 """What the motion list does to the document, each gesture one command (`studio.project.authoring`):
 new action model from the selected motions, add them to a model or to the pose model, take them out,
-rename in place, delete a model, remove a motion. Drops on the tree's groups come here too."""
+rename in place, delete a model, remove a motion, locate a moved file. Drops on the tree's groups
+come here too."""
 from __future__ import annotations
+
+from pathlib import Path
 
 from PySide6.QtCore import QObject
 from PySide6.QtGui import QAction, QKeySequence
-from PySide6.QtWidgets import QMenu, QTreeWidgetItem
+from PySide6.QtWidgets import QFileDialog, QMenu, QTreeWidgetItem
 
-from studio.project import ProjectError, authoring, commands
+from studio.project import ProjectError, authoring, commands, relocate
 from studio.project.commands import Command, Macro
+from studio.project.references import missing_motions
 
 from .context import ProjectContext
-from .motion_tree import ACTION, POSE, UNUSED, MotionTree
+from .importer import BVH_FILTER
+from .motion_tree import ACTION, ID_ROLE, POSE, UNUSED, MotionTree
 
 
 class MotionActions(QObject):
@@ -31,6 +36,8 @@ class MotionActions(QObject):
                                          "Delete the action model (its motions stay in the project)")
         self.remove_motion = self._action("Remove Motion from Project", self.remove_selected, None,
                                           "Remove the motion, its pose examples and its place in action models")
+        self.locate = self._action("Locate File…", self.locate_current, None,
+                                   "Find the motion's moved file; other missing files in that folder are found too")
         tree.dropped.connect(self._on_dropped)
         tree.rename_requested.connect(self._on_rename)
         tree.itemSelectionChanged.connect(self.refresh)
@@ -55,6 +62,7 @@ class MotionActions(QObject):
         current = self.tree.currentItem()
         self.rename.setEnabled(current is not None and bool(current.flags() & current.flags().ItemIsEditable))
         self.delete_model.setEnabled(self._model_at(current) is not None)
+        self.locate.setEnabled(self._missing_at(current) is not None)
 
     # --- the context menu ---------------------------------------------------------------------
 
@@ -76,6 +84,8 @@ class MotionActions(QObject):
             title = f"Remove from {group[1]}" if group[0] == ACTION else "Remove Pose Examples"
             remove = menu.addAction(title)
             remove.triggered.connect(lambda checked=False: self._push(self._take_out(ids, [group])))
+        if self._missing_at(item) is not None:
+            menu.addAction(self.locate)
         menu.addSeparator()
         menu.addAction(self.rename)
         if self._model_at(item) is not None:
@@ -115,6 +125,29 @@ class MotionActions(QObject):
             self.context.edit_failed.emit(str(error))
             return
         self._push(steps[0] if len(steps) == 1 else Macro(f"Remove {len(steps)} motions", steps) if steps else None)
+
+    def locate_current(self, motion_id: str | None = None) -> bool:
+        """Ask where the (current, or given) missing motion's file is now and point it there."""
+        motion_id = motion_id or self._missing_at(self.tree.currentItem())
+        if motion_id is None:
+            return False
+        project = self.context.project
+        name = Path(project.motion(motion_id).path).name
+        file, _ = QFileDialog.getOpenFileName(self.tree, f"Locate {name} (motion {motion_id})", str(project.folder),
+                                              BVH_FILTER)
+        if not file:
+            return False
+        command = relocate.locate(project, motion_id, Path(file))
+        if not self.context.push(command):
+            return False
+        self.context.message.emit(f"{command.text}: {Path(file).parent}")
+        return True
+
+    def _missing_at(self, item: QTreeWidgetItem | None) -> str | None:
+        motion_id = None if item is None else item.data(0, ID_ROLE)
+        if motion_id is None or self.context.project is None:
+            return None
+        return motion_id if motion_id in missing_motions(self.context.project) else None
 
     def _on_add_pose(self) -> None:
         frames = [(i, self._pose_frame(i)) for i in self.tree.selected_motions()]

@@ -6,11 +6,12 @@ from __future__ import annotations
 import math
 
 from PySide6.QtCore import QSignalBlocker, Qt, Signal
-from PySide6.QtWidgets import (QButtonGroup, QCheckBox, QDial, QFormLayout, QGroupBox, QHBoxLayout, QPushButton,
-                               QRadioButton, QSpinBox, QTreeWidgetItem, QVBoxLayout, QWidget)
+from PySide6.QtWidgets import (QButtonGroup, QCheckBox, QDial, QFormLayout, QGroupBox, QHBoxLayout, QLabel,
+                               QPushButton, QRadioButton, QSpinBox, QTreeWidgetItem, QVBoxLayout, QWidget)
 
 from studio.model.character import facing_yaw
 from studio.project import commands
+from studio.project.references import missing_motions
 
 from .context import ProjectContext
 from .drag import MarkDrag
@@ -107,6 +108,14 @@ class MotionPanel(QWidget):
         buttons = QHBoxLayout()
         for button in (self.import_button, self.new_model_button, self.remove_button):
             buttons.addWidget(button)
+        self.missing = QLabel()
+        self.missing.setWordWrap(True)
+        self.missing.setStyleSheet("color: #ff7a6a")
+        self.locate_button = QPushButton("Locate…")
+        self.locate_button.setToolTip("Find the first missing motion's file; the others in its folder follow")
+        missing_row = QHBoxLayout()
+        missing_row.addWidget(self.missing, 1)
+        missing_row.addWidget(self.locate_button)
 
         self.marks = QGroupBox("Selected motion")
         self.left = QRadioButton("left")
@@ -129,6 +138,7 @@ class MotionPanel(QWidget):
 
         layout = QVBoxLayout(self)
         layout.addLayout(buttons)
+        layout.addLayout(missing_row)
         layout.addWidget(self.tree, 1)
         layout.addWidget(self.marks)
 
@@ -138,6 +148,7 @@ class MotionPanel(QWidget):
         self.import_button.clicked.connect(self.import_requested)
         self.new_model_button.clicked.connect(self.actions.create_model)
         self.remove_button.clicked.connect(self.actions.remove_selected)
+        self.locate_button.clicked.connect(lambda: self.actions.locate_current(self._missing[0]))
         self.foot.buttonClicked.connect(self._on_foot)
         self.add_pose_button.clicked.connect(self._on_add_pose)
         context.project_opened.connect(self.refresh)
@@ -145,6 +156,7 @@ class MotionPanel(QWidget):
         context.motion_selected.connect(self._on_motion_selected)
         context.frame_changed.connect(lambda _: self._refresh_add_pose())
         self._follow = False
+        self._missing: list[str] = []
         self.refresh()
 
     def item(self, motion_id: str, group: int = 0) -> QTreeWidgetItem | None:
@@ -155,7 +167,12 @@ class MotionPanel(QWidget):
 
     def refresh(self) -> None:
         project = self.context.project
-        self.tree.fill(project)
+        self._missing = [] if project is None else missing_motions(project)
+        self.tree.fill(project, set(self._missing))
+        self.missing.setText(f"{len(self._missing)} motion file(s) not found (red): right-click ▸ Locate File…"
+                             if self._missing else "")
+        for widget in (self.missing, self.locate_button):
+            widget.setVisible(bool(self._missing))
         self._show_current()
         clip = None if self.context.current_motion is None else project.motion(self.context.current_motion)
         self.marks.setEnabled(clip is not None)

@@ -28,7 +28,8 @@ def test_a_file_from_the_dialog_is_one_undoable_step(window, folder, dialogs, da
     window.import_action.trigger()
     clip = project.motions[-1]
     assert clip.id == "dataset-1_kick_normal_001" and clip.trim == (0, 358)
-    assert project.motion_path(clip.id).resolve() == (data_dir / KICK).resolve()
+    assert clip.path == "motions/dataset-1_kick_normal_001.bvh"  # copied into the project by default
+    assert project.motion_path(clip.id).read_bytes() == (data_dir / KICK).read_bytes()
     assert window.context.current_motion == clip.id and window.isWindowModified()
     unused = window.motion_panel.tree.topLevelItem(window.motion_panel.tree.topLevelItemCount() - 1)
     assert unused.text(0) == "Unused" and unused.child(0).text(0) == clip.id
@@ -96,11 +97,13 @@ def test_a_text_file_is_not_taken(window, folder, tmp_path):
     assert not enter.isAccepted()
 
 
-def test_copying_puts_the_file_in_the_project(window, folder, data_dir):
+def test_referencing_instead_of_copying_is_an_option_kept_in_the_settings(window, folder, data_dir):
     window.open_project(folder)
-    window.copy_action.setChecked(True)
+    assert window.copy_action.isChecked()
+    window.copy_action.setChecked(False)
     window.import_files([data_dir / KICK])
     clip = window.context.project.motions[-1]
-    assert clip.path == "motions/dataset-1_kick_normal_001.bvh"
-    assert (folder / clip.path).read_bytes() == (data_dir / KICK).read_bytes()
-    assert window.settings.value("import/copy_into_project", type=bool)
+    assert clip.path.startswith("../") and clip.path.endswith("bandai/kick/dataset-1_kick_normal_001.bvh")
+    assert window.context.project.motion_path(clip.id).resolve() == (data_dir / KICK).resolve()
+    assert not (folder / "motions").exists()
+    assert window.settings.value("import/copy_into_project", type=bool) is False
