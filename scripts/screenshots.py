@@ -3,7 +3,9 @@
     xvfb-run -a -s "-screen 0 1600x1000x24" .venv/bin/python scripts/screenshots.py [PROJECT] [--out DIR]
 
 The Motions tab shows the first action model's first example at its key pose. The window's settings
-go to a temporary file, so the user's recent projects and layout are left alone.
+go to a temporary file, so the user's recent projects and layout are left alone. The pictures come
+from the screen (the 3D views are GL windows a widget grab leaves blank); beside each file the
+script prints how much of each 3D view's height the character's silhouette fills.
 """
 from __future__ import annotations
 
@@ -42,6 +44,7 @@ def main() -> int:
 
     from studio.ui.app import application
     from studio.ui.main_window import MainWindow
+    from studio.ui.screenshot import figure_views, grab, rect_in, silhouette_share
 
     app = application()
     with tempfile.TemporaryDirectory() as temp:
@@ -57,10 +60,13 @@ def main() -> int:
             window.tabs.setCurrentIndex(index)
             settle(1200)
             file = args.out / f"{slug(window.tabs.tabText(index))}.png"
-            if not window.grab().save(str(file)):
+            image = grab(window)
+            if not image.save(str(file)):
                 print(f"could not write {file}", file=sys.stderr)
                 return 1
-            print(file.relative_to(ROOT) if file.is_relative_to(ROOT) else file)
+            shares = [silhouette_share(image, rect_in(window, view)) for view in figure_views(window)]
+            print(file.relative_to(ROOT) if file.is_relative_to(ROOT) else file,
+                  " ".join(f"{100 * share:.0f}%" for share in shares) or "")
         window.context.undo.set_clean()  # nothing to save: close without asking
         window.close()
     app.processEvents()

@@ -244,7 +244,7 @@ class ActionModelTab(QWidget):
         self.examples.resizeColumnsToContents()
         features = model.features
         keys = [features.decode(e.features[e.key]).global_positions for e in model.examples]
-        self.key_poses.set_poses(features.character.skeleton.parents, features.ancestors, keys,
+        self.key_poses.set_poses(features.character, features.ancestors, keys,
                                  [k[features.pelvis] for k in keys], [KEY_POSE_COLOR] * len(keys))
 
     # --- view -> commands ----------------------------------------------------------------------

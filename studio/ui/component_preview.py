@@ -16,17 +16,20 @@ from PySide6.QtWidgets import (
     QVBoxLayout, QWidget,
 )
 
+from studio.model.character import Character
 from studio.model.continuity import change_of
 from studio.model.features import FeatureSpace
 
-from .viewport import SkeletonView, StickFigure
+from .thumbnail import ThumbnailView
+from .viewport import Figure
 
 MIN_COLOR = (0.40, 0.65, 1.0, 1.0)
 AVERAGE_COLOR = (0.88, 0.88, 0.92, 1.0)
 MAX_COLOR = (1.0, 0.62, 0.25, 1.0)
 KEY_POSE_COLOR = (0.95, 0.30, 0.30, 1.0)
 SWEEP_COLOR = (0.45, 1.0, 0.55, 1.0)
-GHOST_COLOR = (0.55, 0.55, 0.62, 0.45)
+GHOST_COLOR = (0.7, 0.7, 0.76, 1.0)
+GHOST_ALPHA = 0.35
 SELECTED_STYLE = "QFrame#cell { border: 2px solid #e8a33a; }"
 CELL_STYLE = "QFrame#cell { border: 2px solid transparent; }"
 
@@ -39,41 +42,42 @@ def _ground(point: np.ndarray) -> np.ndarray:
     return np.array([point[0], 0.0, point[2]])
 
 
-class FigureRow(SkeletonView):
+class FigureRow(ThumbnailView):
     """Poses side by side along x on the ground, each moved so that its anchor (e.g. the pelvis of
-    the average pose) stands at its slot: shifts relative to the anchor stay visible. Optional dim
-    ghosts share the slots; the camera frames the whole row from the front."""
+    the average pose) stands at its slot: shifts relative to the anchor stay visible. Optional
+    ghosts (translucent bodies) share the slots; the camera frames the whole row from the front."""
 
-    MARGIN = 0.15  # metres between neighbouring figures
+    MARGIN = 0.1  # metres between neighbouring figures
     FOV = 35.0  # horizontal field of view, degrees: narrow, so near and far limbs keep their size
+    FILL = 0.85  # of the view's height (or width) the row's bounding box takes
 
     def __init__(self, parent=None):
         super().__init__(parent)
         self.setMinimumSize(120, 100)
-        self.figures: list[StickFigure] = []
-        self.ghosts: list[StickFigure] = []
-        self._parents: np.ndarray | None = None
+        self.figures: list[Figure] = []
+        self.ghosts: list[Figure] = []
+        self._character: Character | None = None
         self._hidden: tuple[int, ...] = ()
         self.slots = np.zeros(0)
         """(N,) x of each figure's slot, metres."""
         self.extent = (1.0, 1.8, 0.0)
         """Width, height and reach toward the camera of what is shown, metres."""
-        self.opts["fov"] = self.FOV
+        self.scene.opts["fov"] = self.FOV
 
-    def set_poses(self, parents: np.ndarray, hidden: Sequence[int], poses: Sequence[np.ndarray],
+    def set_poses(self, character: Character, hidden: Sequence[int], poses: Sequence[np.ndarray],
                   anchors: Sequence[np.ndarray], colors: Sequence, ghosts: Sequence[np.ndarray] = ()) -> None:
         """Show poses (each (J, 3) metres, y up); anchors (N, 3) are the points put at the slots."""
-        self._ensure(parents, tuple(hidden), len(poses), len(ghosts))
+        self._ensure(character, tuple(hidden), len(poses), len(ghosts))
         shifted = [np.asarray(p) - _ground(a) for p, a in zip(poses, anchors)]
         ghost_shifted = [np.asarray(g) - _ground(a) for g, a in zip(ghosts, anchors)]
-        shown = [j for j in range(len(parents)) if j not in self._hidden]
-        every = np.concatenate([p[shown] for p in shifted + ghost_shifted])
+        shape = (self.figures or self.ghosts)[0].shape
+        every = np.concatenate([shape.outline(p) for p in shifted + ghost_shifted])
         half_width = max(np.abs(every[:, 0]).max(), 0.25)
         spacing = 2 * half_width + self.MARGIN
         self.slots = (np.arange(len(poses)) - (len(poses) - 1) / 2) * spacing
         for i, (figure, pose) in enumerate(zip(self.figures, shifted)):
-            figure.set_pose(pose + [self.slots[i], 0.0, 0.0])
             figure.set_color(colors[i])
+            figure.set_pose(pose + [self.slots[i], 0.0, 0.0])
         for i, (ghost, pose) in enumerate(zip(self.ghosts, ghost_shifted)):
             ghost.set_pose(pose + [self.slots[i], 0.0, 0.0])
         self.extent = (len(poses) * spacing, float(max(every[:, 1].max(), 0.5)), float(max(every[:, 2].max(), 0.0)))
@@ -83,35 +87,30 @@ class FigureRow(SkeletonView):
         """Re-pose figure i at its slot, keeping the row's layout and camera."""
         self.figures[i].set_pose(np.asarray(pose) - _ground(anchor) + [self.slots[i], 0.0, 0.0])
 
-    def _ensure(self, parents, hidden, count, ghost_count) -> None:
-        """Figures and ghosts for this skeleton, created or removed to match the counts."""
-        same = self._parents is not None and np.array_equal(self._parents, parents) and self._hidden == hidden
-        if not same:
+    def _ensure(self, character, hidden, count, ghost_count) -> None:
+        """Figures and ghosts for this character, created or removed to match the counts."""
+        if character is not self._character or self._hidden != hidden:
             for figure in self.figures + self.ghosts:
-                self._drop(figure)
+                figure.remove()
             self.figures, self.ghosts = [], []
-            self._parents, self._hidden = np.array(parents), hidden
+            self._character, self._hidden = character, hidden
         while len(self.figures) > count:
-            self._drop(self.figures.pop())
+            self.figures.pop().remove()
         while len(self.ghosts) > ghost_count:
-            self._drop(self.ghosts.pop())
+            self.ghosts.pop().remove()
         while len(self.figures) < count:
-            self.figures.append(self.add_figure(parents, hidden=hidden))
+            self.figures.append(self.scene.add_figure(character, hidden=hidden))
         while len(self.ghosts) < ghost_count:
-            self.ghosts.append(self.add_figure(parents, GHOST_COLOR, width=2.0, hidden=hidden))
-
-    def _drop(self, figure: StickFigure) -> None:
-        self.removeItem(figure.bones)
-        self.removeItem(figure.joints)
+            self.ghosts.append(self.scene.add_figure(character, GHOST_COLOR, hidden, alpha=GHOST_ALPHA))
 
     def _frame(self) -> None:
         """Camera in front of the row, far enough for its width and height to fit this view."""
         width, height, reach = self.extent
         aspect = max(self.height(), 1) / max(self.width(), 1)
         tan_half = np.tan(np.radians(self.FOV / 2))
-        distance = 1.15 * max(width / 2 / tan_half, height / 2 / (tan_half * aspect)) + reach
-        self.setCameraPosition(pos=QVector3D(0.0, 0.0, height / 2), distance=float(distance), elevation=8,
-                               azimuth=-90)
+        distance = max(width / 2 / tan_half, height / 2 / (tan_half * aspect)) / self.FILL + reach
+        self.scene.setCameraPosition(pos=QVector3D(0.0, 0.0, height / 2), distance=float(distance), elevation=8,
+                                     azimuth=-90)
 
     def resizeEvent(self, event) -> None:
         super().resizeEvent(event)
@@ -144,7 +143,8 @@ class ComponentPreview(QWidget):
         grid_column = QVBoxLayout()
         grid_column.setContentsMargins(0, 0, 0, 0)
         grid_column.addWidget(self.legend)
-        grid_column.addLayout(self.grid, 1)
+        grid_column.addLayout(self.grid)
+        grid_column.addStretch(1)
         self.grid_box = grid_box = QWidget()
         grid_box.setLayout(grid_column)
         self._columns = 0
@@ -181,7 +181,7 @@ class ComponentPreview(QWidget):
                   titles: Sequence[str]) -> None:
         """Show `count` components; pose_of maps coefficients (count,) to joint positions (J, 3)."""
         self._count, self._pose_of, self._titles = count, pose_of, list(titles)
-        parents, hidden = features.character.skeleton.parents, features.ancestors
+        character, hidden = features.character, features.ancestors
         self._average = pose_of(np.zeros(count))
         self._anchor = self._average[features.pelvis]
         while len(self.cells) < count:
@@ -193,8 +193,8 @@ class ComponentPreview(QWidget):
             unit = np.eye(count)[j]
             poses = [pose_of(-unit), self._average, pose_of(unit)]
             title.setText(titles[j])
-            row.set_poses(parents, hidden, poses, [self._anchor] * 3, [MIN_COLOR, self.average_color, MAX_COLOR])
-        self.sweep_view.set_poses(parents, hidden, [self._average], [self._anchor], [SWEEP_COLOR],
+            row.set_poses(character, hidden, poses, [self._anchor] * 3, [MIN_COLOR, self.average_color, MAX_COLOR])
+        self.sweep_view.set_poses(character, hidden, [self._average], [self._anchor], [SWEEP_COLOR],
                                   ghosts=[self._average])
         self._columns = 0
         self._arrange()
@@ -204,27 +204,37 @@ class ComponentPreview(QWidget):
         super().resizeEvent(event)
         self._arrange()
 
+    def showEvent(self, event) -> None:
+        super().showEvent(event)
+        self._columns = 0  # laid out while hidden: choose the columns for the real size
+        self._arrange()
+
     def _arrange(self) -> None:
-        """Lay the cells out in the number of columns that shows the figures largest."""
+        """Lay the cells out in the number of columns that shows the figures largest, each view just
+        as tall as its row of figures needs at its width (so that they fill its height)."""
         if not self._count:
             return
         width, height = self.cells[0][2].extent[:2]
         room_w, room_h = self.grid_box.width(), self.grid_box.height() - self.legend.height()
+        spacing = self.grid.spacing()
 
-        def scale(columns: int) -> float:
+        def view_size(columns: int) -> tuple[float, float]:
             rows = -(-self._count // columns)
-            return min(room_w / columns / width, (room_h / rows - self.TITLE_HEIGHT) / height)
+            view_w = (room_w - spacing * (columns - 1)) / columns - 6  # the cell's frame and margins
+            return view_w, min(view_w * height / width, (room_h - spacing * (rows - 1)) / rows - self.TITLE_HEIGHT)
 
         laid_out = self.isVisible() and room_w > 0 and room_h > 0
-        columns = max(range(1, self._count + 1), key=scale) if laid_out else min(3, self._count)
+        columns = max(range(1, self._count + 1), key=lambda c: view_size(c)[1]) if laid_out else min(3, self._count)
+        if laid_out:
+            view_height = max(round(view_size(columns)[1]), 60)
+            for _, _, row in self.cells[:self._count]:
+                row.setFixedHeight(view_height)
         if columns == self._columns:
             return
         self._columns = columns
         for j, (cell, _, _) in enumerate(self.cells[:self._count]):
             self.grid.removeWidget(cell)
             self.grid.addWidget(cell, j // columns, j % columns)
-        for i in range(self.grid.rowCount()):
-            self.grid.setRowStretch(i, int(i < -(-self._count // columns)))
         for i in range(self.grid.columnCount()):
             self.grid.setColumnStretch(i, int(i < columns))
 

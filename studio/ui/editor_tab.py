@@ -12,7 +12,7 @@ from .proposal_bar import ProposalBar
 from .proposal_marks import ProposalMarks
 from .proposer import ProposalService
 from .timeline import TimelineView
-from .viewport import SkeletonView, StickFigure
+from .viewport import Figure, SkeletonView
 
 
 def joints_above(parents: np.ndarray, joint: int) -> list[int]:
@@ -43,15 +43,16 @@ class EditorTab(QWidget):
         column.addWidget(self.timeline, 1)
         column.addWidget(self.proposal_bar)
         splitter = QSplitter(Qt.Orientation.Vertical)
-        splitter.addWidget(self.view)
+        splitter.addWidget(self.view.widget)
         splitter.addWidget(below)
         splitter.setStretchFactor(0, 3)
         splitter.setStretchFactor(1, 1)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(splitter)
-        self.figure: StickFigure | None = None
+        self.figure: Figure | None = None
         self._figure_character: Character | None = None
+        self._framed: str | None = None  # what the camera last framed: a motion id, "" for the average pose
         for signal in (context.project_opened, context.built_changed, context.motion_selected,
                        context.frame_changed, context.project_changed):
             signal.connect(self.refresh)
@@ -70,6 +71,7 @@ class EditorTab(QWidget):
             self.figure.set_visible(built is not None)
             if built is not None:
                 self.figure.set_pose(built.pose.synthesize(np.zeros(built.pose.k)).global_positions)
+                self._frame_once("")
             return
         try:
             positions = self.context.positions(motion_id)
@@ -88,7 +90,21 @@ class EditorTab(QWidget):
         yaw = None if orientation == "auto" else float(orientation)
         local = local_frame(character, motion, start, clip.base_foot, yaw)
         self.view.show_frame(local.origin, local.yaw)
-        self.view.follow(positions[frame, character.roles["pelvis"]])
+        if not self._frame_once(motion_id):
+            self.view.follow(positions[frame, character.roles["pelvis"]])
+
+    def _frame_once(self, shown: str) -> bool:
+        """Frame the character when the view shows another motion (or the average pose, ""); True if it did."""
+        if self._framed == shown:
+            return False
+        self._framed = shown
+        self.frame_character()
+        return True
+
+    def frame_character(self) -> None:
+        """Fill the view with the character (View ▸ Frame Character, F)."""
+        if self.figure is not None and self.figure.visible:
+            self.view.frame_character(self.figure, self._figure_character.roles["pelvis"])
 
     def _on_preview(self, key) -> None:
         """A drag of the orientation or the trim (whose start places the local frame) moves the arrow."""
@@ -107,10 +123,9 @@ class EditorTab(QWidget):
             self._figure_character = character
             return
         if self.figure is not None:
-            self.view.removeItem(self.figure.bones)
-            self.view.removeItem(self.figure.joints)
+            self.figure.remove()
             self.figure = None
-        self._figure_character = character
+        self._figure_character, self._framed = character, None
         if character is not None:
-            parents = character.skeleton.parents
-            self.figure = self.view.add_figure(parents, hidden=joints_above(parents, character.roles["pelvis"]))
+            hidden = joints_above(character.skeleton.parents, character.roles["pelvis"])
+            self.figure = self.view.add_figure(character, hidden=hidden)

@@ -23,6 +23,7 @@ from .performance_tab import PerformanceTab
 from .recent import RecentProjects
 from .pose_tab import PoseModelTab
 from .selection_editor import SelectionEditor
+from .view_actions import add_view_actions
 
 COPY_KEY = "import/copy_into_project"
 STATUS_MS = 8000
@@ -130,6 +131,7 @@ class MainWindow(QMainWindow):
         edit.addSeparator()
         edit.addActions([self.motion_panel.actions.new_model, self.motion_panel.actions.add_pose])
         self.view_menu = self.menuBar().addMenu("&View")
+        self.frame_action, self.sticks_action = add_view_actions(self)
         self.view_menu.addAction(self.motion_dock.toggleViewAction())
         self._enable_project_actions(False)
 

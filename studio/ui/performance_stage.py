@@ -1,15 +1,17 @@
-"""The performance's 3D stage: the character and its red key pose, the camera that follows the
-pelvis, and the frame meter that closes each shown input's latency when the GL frame is swapped."""
+"""The performance's 3D stage: the character and its translucent red key pose, the camera that
+frames the character and follows its pelvis, and the frame meter that closes each shown input's
+latency when the GL frame is swapped."""
 from __future__ import annotations
 
 import numpy as np
 
+from studio.model.character import Character
 from studio.runtime.timing import FrameMeter
 
 from .viewport import SkeletonView
 
-KEY_POSE_COLOR = (0.95, 0.25, 0.2, 0.9)
-CAMERA_DISTANCE = 3.4
+KEY_POSE_COLOR = (0.95, 0.25, 0.2, 1.0)
+KEY_POSE_ALPHA = 0.4
 FOLLOW_S = 0.3
 
 
@@ -18,41 +20,47 @@ class PerformanceStage:
 
     def __init__(self) -> None:
         self.view = SkeletonView()
-        self.view.setCameraPosition(distance=CAMERA_DISTANCE)
         self.figure = self.key_figure = None
         self.meter = FrameMeter()
-        self._parents: np.ndarray | None = None
+        self._figure_key = None
         self._shown_key = None
         self._camera: np.ndarray | None = None
+        self._pelvis = 0
         self._unpainted: list[float] = []
         self._drawn = False
         self.view.frameSwapped.connect(self._on_frame_swapped)
 
-    def set_skeleton(self, parents: np.ndarray, hidden) -> None:
-        """The figures of a skeleton (`hidden`: joints not drawn), kept when the skeleton is the
-        same; the character shown, the key pose hidden until a `show` gives one."""
-        if self._parents is None or self._parents.shape != parents.shape or (self._parents != parents).any():
+    def set_character(self, character: Character, hidden) -> None:
+        """The figures of a character (`hidden`: joints not drawn), kept while its skeleton, roles
+        and scale stay; the character shown, the key pose hidden until a `show` gives one."""
+        key = (character.skeleton.parents.tobytes(), tuple(character.roles.index.items()), character.metres_per_unit)
+        if key != self._figure_key:
             for figure in (self.figure, self.key_figure):
                 if figure is not None:
-                    self.view.removeItem(figure.bones)
-                    self.view.removeItem(figure.joints)
-            self.key_figure = self.view.add_figure(parents, KEY_POSE_COLOR, 2.0, hidden)
-            self.figure = self.view.add_figure(parents, hidden=hidden)
-            self._parents = parents.copy()
+                    figure.remove()
+            self.key_figure = self.view.add_figure(character, KEY_POSE_COLOR, hidden, KEY_POSE_ALPHA)
+            self.figure = self.view.add_figure(character, hidden=hidden)
+            self._figure_key = key
         self.figure.set_visible(True)
         self.key_figure.set_visible(False)
         self._shown_key = None
 
     def hide_figures(self) -> None:
-        """No character until the next skeleton's first `show`."""
+        """No character until the next character's first `show`."""
         for figure in (self.figure, self.key_figure):
             if figure is not None:
                 figure.set_visible(False)
         self._shown_key = None
 
     def reset_camera(self) -> None:
-        """The camera jumps to the pelvis at the next `show` instead of easing there."""
+        """The next `show` frames the character instead of easing the camera toward it."""
         self._camera = None
+
+    def frame_character(self) -> None:
+        """Fill the view with the character, centred over its pelvis (View ▸ Frame Character, F)."""
+        if self.figure is not None and self.figure.visible:
+            self.view.frame_character(self.figure, self._pelvis)
+            self._camera = self.figure.positions[self._pelvis].copy()
 
     def show(self, positions: np.ndarray, key: np.ndarray | None, pelvis: int, dt: float,
              arrivals: list[float]) -> None:
@@ -67,20 +75,22 @@ class PerformanceStage:
             self.key_figure.set_visible(key is not None)
             if key is not None:
                 self.key_figure.set_pose(key)
+        self._pelvis = pelvis
         changed |= self._follow(positions[pelvis], dt)
         if changed:  # else nothing is painted
             self._unpainted.extend(arrivals)
             self._drawn = True
 
     def _follow(self, pelvis: np.ndarray, dt: float) -> bool:
-        """Ease the camera toward the pelvis over the ground (time constant FOLLOW_S); True if it moved."""
+        """Ease the camera toward the pelvis over the ground (time constant FOLLOW_S); True if it
+        moved. The first pose (and the first after a reset) is framed."""
         if self._camera is None:
-            self._camera = pelvis.copy()
-        else:
-            step = (pelvis - self._camera) * min(1.0, dt / FOLLOW_S)
-            if np.abs(step).max() < 1e-5:
-                return False
-            self._camera += step
+            self.frame_character()
+            return True
+        step = (pelvis - self._camera) * min(1.0, dt / FOLLOW_S)
+        if np.abs(step).max() < 1e-5:
+            return False
+        self._camera += step
         self.view.follow(self._camera)
         return True
 

@@ -107,7 +107,7 @@ class PerformanceTab(QWidget):
         bottom.addWidget(self.takes, 2)
         centre = QVBoxLayout()
         centre.addWidget(self.notice)
-        centre.addWidget(self.stage.view, 1)
+        centre.addWidget(self.stage.view.widget, 1)
         centre.addLayout(bottom)
         layout = QHBoxLayout(self)
         layout.setContentsMargins(2, 2, 2, 2)
@@ -158,6 +158,10 @@ class PerformanceTab(QWidget):
         """Play the selected action through (Space, double-click, the Execute button)."""
         if self.session is not None:
             self.session.manual.execute()
+
+    def frame_character(self) -> None:
+        """View ▸ Frame Character (F)."""
+        self.stage.frame_character()
 
     def reset_character(self) -> None:
         if self.session is not None:
@@ -216,7 +220,7 @@ class PerformanceTab(QWidget):
         self.session.device = self.devices.device
         if self.calibration is not None:
             self.session.taps.append(self.calibration.feed)
-        self.stage.set_skeleton(built.character.skeleton.parents, built.features.ancestors)
+        self.stage.set_character(built.character, built.features.ancestors)
         theta_names = [f"θ{j + 1} {built.pose.assignment.dof_of(j) or '—'}" for j in range(built.pose.k)]
         n_phi = controller.max_phi
         self.sliders.set_models(theta_names, n_phi)

@@ -1,11 +1,50 @@
-"""The 3D viewport: stick figures on a ground grid, orbit/zoom camera (pyqtgraph.opengl)."""
+"""The 3D viewports: characters drawn as lit bodies (or stick figures) on a ground, an orbit/zoom camera
+that frames the character (pyqtgraph.opengl's camera and item tree).
+
+`SkeletonView` is a `QOpenGLWindow` shown through a window container (`view.widget` goes into
+layouts): it swaps its own buffer, so the rest of the window stays raster and is never composed with
+OpenGL each frame, which a `QOpenGLWidget` forces. `SceneMixin` holds what it shares with the
+offscreen thumbnails (`thumbnail.py`): the ground, the figures, framing.
+"""
 from __future__ import annotations
 
 import numpy as np
 import pyqtgraph.opengl as gl
-from PySide6.QtGui import QVector3D
+from pyqtgraph.opengl.GLViewWidget import GLViewMixin
+from OpenGL import GL
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QSurfaceFormat, QVector3D, QWindow
+from PySide6.QtOpenGL import QOpenGLWindow
+from PySide6.QtWidgets import QWidget
+
+from studio.model.character import Character
+
+from .body_shape import CENTRE, LEFT, body_shape
+from .display import display_options
+from .gl_body import BodyItem, GroundItem
+from .offscreen import bgra, offscreen
 
 Y_UP_TO_Z_UP = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])  # (x, y, z) -> (x, -z, y)
+BACKGROUND = (30, 32, 38)
+BODY_COLOR = (0.82, 0.82, 0.85, 1.0)
+LEFT_TINT, RIGHT_TINT, TINT = np.array([0.42, 0.62, 1.0]), np.array([1.0, 0.66, 0.36]), 0.3
+"""The left limbs lean toward blue, the right ones toward amber, by this share."""
+BALL_SHADE = 0.8
+FILL = 0.75
+"""Share of the view's height the framed character's bounding box takes."""
+ELEVATION, AZIMUTH, FOV = 12.0, -70.0, 40.0
+CONTAINER_NAME = "skeleton_view"
+"""Object name of the live views' window containers."""
+_NURSERY: list[QWindow] = []
+
+
+def _nursery() -> QWindow:
+    """A parent for the live views' windows until their containers adopt them: a window made with a
+    parent belongs to Qt, so Python never deletes it under its container (PySide leaves a window
+    owned by Python after createWindowContainer; Python's clean-up at exit then deletes it first)."""
+    if not _NURSERY:
+        _NURSERY.append(QWindow())
+    return _NURSERY[0]
 
 
 def to_gl(points: np.ndarray) -> np.ndarray:
@@ -13,58 +52,161 @@ def to_gl(points: np.ndarray) -> np.ndarray:
     return np.asarray(points, dtype=float) @ Y_UP_TO_Z_UP.T
 
 
-class StickFigure:
-    """One skeleton drawn as bones (lines between joints and their parents) and joints (dots);
-    `hidden` joints (e.g. the constant root above the pelvis) and their bones are not drawn."""
+def surface_format() -> QSurfaceFormat:
+    """A depth buffer, no multisampling (it costs a software renderer like Mesa's llvmpipe several
+    times the frame; the small images have it, `offscreen.SAMPLES`)."""
+    fmt = QSurfaceFormat()
+    fmt.setDepthBufferSize(24)
+    return fmt
 
-    def __init__(self, view: gl.GLViewWidget, parents: np.ndarray, color=(0.85, 0.85, 0.9, 1.0), width=3.0,
-                 hidden=()):
-        self.parents = np.asarray(parents)
-        hidden = set(hidden)
-        self.shown = np.array([j for j in range(len(self.parents)) if j not in hidden], dtype=int)
-        self.edges = np.array([(p, j) for j, p in enumerate(self.parents) if p >= 0 and p not in hidden
-                               and j not in hidden], dtype=int).reshape(-1, 2)
-        self.bones = gl.GLLinePlotItem(mode="lines", color=color, width=width, antialias=True)
-        self.joints = gl.GLScatterPlotItem(size=7.0, color=color, pxMode=True)
-        for item in (self.bones, self.joints):
-            view.addItem(item)
-        self.positions = np.zeros((len(self.parents), 3))
+
+def framing(points: np.ndarray, fov: float, aspect: float, fill: float = FILL,
+            around: np.ndarray | None = None) -> tuple[np.ndarray, float]:
+    """Camera centre (3,) and distance (GL axes) at which points (N, 3) fill `fill` of the view's
+    height (`aspect` = height / width, `fov` the horizontal field of view in degrees) and, at most,
+    0.9 of its width; the centre is over `around` (x, y) when given, else over the points' box."""
+    low, high = points.min(axis=0), points.max(axis=0)
+    centre = (low + high) / 2
+    if around is not None:
+        centre[:2] = around[:2]
+    tan_half = np.tan(np.radians(fov) / 2)
+    reach = float(np.linalg.norm(points[:, :2] - centre[:2], axis=1).max())
+    distance = max((high[2] - low[2]) / 2 / (fill * tan_half * aspect), reach / (0.9 * tan_half)) + reach
+    return centre, float(distance)
+
+
+class Figure:
+    """One character in a scene: a lit body (capsules, joints, left/right tint, contact shadow) or,
+    while View ▸ Stick Figures is on, its stick figure. `alpha` < 1 makes it a translucent ghost."""
+
+    def __init__(self, scene: SceneMixin, character: Character, color=BODY_COLOR, hidden=(), alpha: float = 1.0):
+        self.scene, self.character, self.hidden = scene, character, tuple(int(h) for h in hidden)
+        self.item = BodyItem(alpha)
+        scene.addItem(self.item)
+        self.color = tuple(color)
+        self.positions = np.zeros((character.skeleton.num_joints, 3))
+        self.set_sticks(display_options().sticks)
+
+    def set_sticks(self, sticks: bool) -> None:
+        self.sticks = sticks
+        self.shape = body_shape(self.character, self.hidden, sticks)
+        self.item.lit = not sticks
+        self._tint()
+
+    def set_color(self, color) -> None:
+        if tuple(color) != self.color:
+            self.color = tuple(color)
+            self._tint()
+
+    def _tint(self) -> None:
+        shape, base = self.shape, np.asarray(self.color, dtype=float)
+        colors = np.tile(base, (shape.count, 1))
+        if not self.sticks:
+            for side, tint in ((LEFT, LEFT_TINT), (-LEFT, RIGHT_TINT)):
+                colors[shape.sides == side, :3] = (1 - TINT) * base[:3] + TINT * tint
+            colors[shape.balls & (shape.sides != CENTRE), :3] *= BALL_SHADE
+        self.colors = colors
+        self.set_pose(self.positions)
 
     def set_pose(self, positions: np.ndarray) -> None:
         """Show joint positions (J, 3), metres, y up."""
         self.positions = np.asarray(positions, dtype=float)
         points = to_gl(self.positions)
-        self.bones.setData(pos=points[self.edges].reshape(-1, 3))
-        self.joints.setData(pos=points[self.shown])
+        starts, ends = self.shape.capsules(points)
+        self.item.set_capsules(starts, ends, self.shape.radii, self.colors)
+        self.item.set_shadow(np.zeros((0, 4)) if self.sticks else self._shadow(points))
+
+    def _shadow(self, points: np.ndarray) -> np.ndarray:
+        """Blobs (M, 4) under the points near the ground (x, y, radius, darkness) and one under the body."""
+        contacts = self.shape.points(points)[self.shape.contacts]
+        height = np.maximum(contacts[:, 2], 0.0)
+        near = 1 - np.minimum(height / 0.35, 1.0)
+        blobs = np.column_stack([contacts[:, :2], 0.08 + 0.3 * height, 0.45 * near ** 2 * self.item.alpha])
+        body = [*contacts[:, :2].mean(axis=0), 0.4, 0.2 * near.max() * self.item.alpha]
+        return np.vstack([blobs[near > 0], body])
+
+    @property
+    def visible(self) -> bool:
+        return self.item.visible()
 
     def set_visible(self, visible: bool) -> None:
-        self.bones.setVisible(visible)
-        self.joints.setVisible(visible)
+        self.item.setVisible(visible)
 
-    def set_color(self, color) -> None:
-        self.bones.setData(color=color)
-        self.joints.setData(color=color)
+    def remove(self) -> None:
+        self.scene.remove_figure(self)
 
 
-class SkeletonView(gl.GLViewWidget):
-    """A GL view with a 1 m ground grid, stick figures added on demand, and an optional
-    local-frame marker (origin and facing arrow on the ground)."""
+class SceneMixin(GLViewMixin):
+    """Characters on a ground under pyqtgraph's orbit camera; framing keeps the character large."""
 
-    def __init__(self, parent=None):
-        super().__init__(parent)
-        self.setBackgroundColor((30, 32, 38))
-        grid = gl.GLGridItem()
-        grid.setSize(20, 20)
-        grid.setSpacing(0.5, 0.5)
-        grid.setColor((90, 95, 110, 160))
-        self.addItem(grid)
+    def _furnish(self) -> None:
+        self.setBackgroundColor(BACKGROUND)
+        self.opts["fov"] = FOV
+        self.ground = GroundItem()
+        self.addItem(self.ground)
+        self.figures_shown: list[Figure] = []
+        self.setCameraPosition(pos=QVector3D(0.0, 0.0, 0.85), distance=5.5, elevation=ELEVATION, azimuth=AZIMUTH)
+        display_options().sticks_changed.connect(self._on_sticks_changed)
+
+    def add_figure(self, character: Character, color=BODY_COLOR, hidden=(), alpha: float = 1.0) -> Figure:
+        figure = Figure(self, character, color, hidden, alpha)
+        self.figures_shown.append(figure)
+        return figure
+
+    def remove_figure(self, figure: Figure) -> None:
+        self.removeItem(figure.item)
+        self.figures_shown.remove(figure)
+
+    def _on_sticks_changed(self, sticks: bool) -> None:
+        for figure in self.figures_shown:
+            figure.set_sticks(sticks)
+
+    def devicePixelRatioF(self) -> float:
+        return float(self.devicePixelRatio())
+
+    def renderToArray(self, size) -> np.ndarray:
+        """The scene at `size` (w, h) as (h, w, 4) BGRA, drawn offscreen whether or not the view is
+        on screen (pyqtgraph's method needs the view's own context, made at its first paint)."""
+        return bgra(offscreen().render(self, *map(int, size)))
+
+    def frame(self, points: np.ndarray, around: np.ndarray | None = None, fill: float = FILL) -> None:
+        """Centre the camera on points (N, 3) (metres, y up; over `around` if given), near enough
+        that they fill `fill` of the view's height. Not before the view has a size."""
+        if self.width() <= 0 or self.height() <= 0:
+            return
+        centre, distance = framing(to_gl(points), self.opts["fov"], self.height() / max(self.width(), 1), fill,
+                                   None if around is None else to_gl(around))
+        self.setCameraPosition(pos=QVector3D(*map(float, centre)), distance=distance)
+
+    def follow(self, point: np.ndarray) -> None:
+        """Keep the camera centred over a point (metres, y up) at its height, angle and distance."""
+        x, y, _ = to_gl(point)
+        self.setCameraPosition(pos=QVector3D(float(x), float(y), self.opts["center"].z()))
+
+
+class SkeletonView(SceneMixin, QOpenGLWindow):
+    """The live 3D view (put `widget`, its window container, into layouts), with an optional
+    local-frame marker on the ground. `frame_character(figure)` frames a figure's body (centred over
+    its pelvis) and keeps it framed through resizes until the user orbits or zooms."""
+
+    def __init__(self, parent: QWidget | None = None):
+        super().__init__(QOpenGLWindow.UpdateBehavior.NoPartialUpdate, _nursery())
+        self.setFormat(surface_format())
+        self.widget = QWidget.createWindowContainer(self, parent)
+        self.widget.setObjectName(CONTAINER_NAME)
+        self.widget.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
+        self.widget.setMinimumSize(160, 120)
+        self._furnish()
+        self._framed: tuple[Figure, int] | None = None
         self.frame_marker = gl.GLLinePlotItem(mode="lines", color=(1.0, 0.75, 0.2, 1.0), width=3.0)
+        self.frame_marker.setDepthValue(5)
+        self.frame_marker.translate(0.0, 0.0, 0.004)  # just above the floor
         self.addItem(self.frame_marker)
         self.frame_marker.setVisible(False)
-        self.setCameraPosition(pos=QVector3D(0.0, 0.0, 0.9), distance=4.2, elevation=12, azimuth=-70)
 
-    def add_figure(self, parents: np.ndarray, color=(0.85, 0.85, 0.9, 1.0), width=3.0, hidden=()) -> StickFigure:
-        return StickFigure(self, parents, color, width, hidden)
+    def frame_character(self, figure: Figure, pelvis: int) -> None:
+        self._framed = figure, pelvis
+        self.frame(figure.shape.outline(figure.positions), figure.positions[pelvis])
 
     def show_frame(self, origin: np.ndarray, yaw: float, length: float = 0.5) -> None:
         """Mark a local frame on the ground: its origin and its facing direction (z)."""
@@ -76,7 +218,18 @@ class SkeletonView(gl.GLViewWidget):
         self.frame_marker.setData(pos=to_gl(np.array(segments)))
         self.frame_marker.setVisible(True)
 
-    def follow(self, point: np.ndarray) -> None:
-        """Keep the camera centred on a point (metres, y up), at the current angle and distance."""
-        x, y, z = to_gl(point)
-        self.setCameraPosition(pos=QVector3D(float(x), float(y), 0.9))
+    def paintGL(self) -> None:
+        GL.glViewport(0, 0, self.deviceWidth(), self.deviceHeight())
+        super().paintGL()
+
+    def resizeGL(self, width: int, height: int) -> None:
+        if self._framed is not None:
+            self.frame_character(*self._framed)
+
+    def mousePressEvent(self, event) -> None:
+        self._framed = None  # the user takes the camera
+        super().mousePressEvent(event)
+
+    def wheelEvent(self, event) -> None:
+        self._framed = None
+        super().wheelEvent(event)

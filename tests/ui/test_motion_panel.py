@@ -197,7 +197,7 @@ def test_an_unreadable_motion_file_is_named_and_nothing_breaks(jab, tmp_path):
     bad.write_text(jab.context.project.motion_path("walk0").read_text()[:3000])  # cut inside the header
     jab.context.push(commands.set_motion_path(jab.context.project, "walk0", bad.name))
     jab.context.select_motion("walk0")
-    assert not jab.editor.timeline.plot.isEnabled() and not jab.figure.joints.visible()
+    assert not jab.editor.timeline.plot.isEnabled() and not jab.figure.visible
     assert messages and messages[-1].startswith(f"{bad}, line ")
     jab.context.select_motion("jab1")  # the others still show
-    assert jab.editor.timeline.plot.isEnabled() and jab.figure.joints.visible()
+    assert jab.editor.timeline.plot.isEnabled() and jab.figure.visible

@@ -73,7 +73,7 @@ def test_a_theta_slider_moves_the_character_and_its_monitor(tab):
     assert np.linalg.norm(after - before, axis=-1).max() > 0.05  # some joint moved more than 5 cm
     np.testing.assert_allclose(tab.stage.figure.positions, after)  # and the figure shows it
     assert tab.monitors.theta.values[0] == pytest.approx(0.8)
-    assert tab.stage.key_figure.bones.visible()  # idle: the red key pose is shown
+    assert tab.stage.key_figure.visible  # idle: the red key pose is shown
 
 
 def test_a_double_click_in_the_selection_space_executes_the_action(tab, qtbot):
@@ -92,7 +92,7 @@ def test_a_double_click_in_the_selection_space_executes_the_action(tab, qtbot):
         out = run(1)
         states.append(out.state)
         times.append(out.t if out.action else 0.0)
-        key_shown.append(tab.stage.key_figure.bones.visible())
+        key_shown.append(tab.stage.key_figure.visible)
         if out.state is ActionState.IDLE:
             break
     assert tab.session.manual.s == pytest.approx(jab, abs=0.03)
@@ -190,7 +190,7 @@ def test_space_executes_a_walk_that_moves_the_character_and_reset_brings_it_back
     run(1)
     with qtbot.waitActive(tab):
         tab.activateWindow()
-    tab.stage.view.setFocus()
+    tab.stage.view.widget.setFocus()
     qtbot.keyClick(tab.stage.view, Qt.Key.Key_Space)
     assert tab.session.manual.pending_execute
     states = []
