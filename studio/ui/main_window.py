@@ -5,12 +5,13 @@ from __future__ import annotations
 from datetime import datetime
 from pathlib import Path
 
-from PySide6.QtCore import QSettings, Qt
+from PySide6.QtCore import QSettings, QStandardPaths, Qt
 from PySide6.QtGui import QAction, QCloseEvent, QDragEnterEvent, QDropEvent, QKeySequence
 from PySide6.QtWidgets import QDockWidget, QFileDialog, QLabel, QMainWindow, QMessageBox, QTabWidget, QWidget
 
 from studio.project import ProjectError
 from studio.project.autosave import discard_autosave, load_autosave, newer_autosave
+from studio.project.demo_copy import COPY_NAME, is_bundled_demo, user_copy
 from studio.project.store import PROJECT_FILE, project_file
 
 from .action_models_tab import ActionModelsTab
@@ -26,6 +27,11 @@ from .selection_editor import SelectionEditor
 from .view_actions import add_view_actions
 
 COPY_KEY = "import/copy_into_project"
+
+
+def user_data_folder() -> Path:
+    """Where studio keeps the user's files (the demo's copy): the platform's application data folder."""
+    return Path(QStandardPaths.writableLocation(QStandardPaths.StandardLocation.AppDataLocation))
 STATUS_MS = 8000
 
 
@@ -159,6 +165,12 @@ class MainWindow(QMainWindow):
         failure say why (file and field) and keep what was open."""
         if not self.confirm_discard():
             return False
+        if is_bundled_demo(path):
+            try:
+                path = user_copy(user_data_folder())
+            except OSError as error:
+                QMessageBox.critical(self, "Cannot copy the demo", f"{user_data_folder()}\n\n{error}")
+                return False
         folder = project_file(path).parent
         side = newer_autosave(folder)
         if side is not None and self._offer_recovery(side):
@@ -279,7 +291,10 @@ class MainWindow(QMainWindow):
 
     def _on_project_opened(self) -> None:
         project = self.context.project
-        self.setWindowTitle(f"{project.name}[*] — studio")
+        demo = project.folder == (Path(user_data_folder()) / COPY_NAME).absolute()
+        self.setWindowTitle(f"{project.name}[*]{' (your copy of the bundled demo)' if demo else ''} — studio")
+        if demo:
+            self.status(f"The bundled demo, opened as your own copy in {project.folder}: edits and takes go there")
         self.setWindowModified(not self.context.undo.is_clean())
         self._enable_project_actions(True)
         self.build_label.setText("building…")

@@ -15,3 +15,12 @@ def qapp_cls():
 
     QCoreApplication.setAttribute(Qt.ApplicationAttribute.AA_ShareOpenGLContexts)
     return QApplication
+
+
+@pytest.fixture(autouse=True)
+def user_data(tmp_path, monkeypatch):
+    """The user's data folder (where the demo is copied to be opened) in the test's temporary folder,
+    never the real one: Qt's application data location follows XDG_DATA_HOME."""
+    folder = tmp_path / "user-data"
+    monkeypatch.setenv("XDG_DATA_HOME", str(folder))
+    return folder
