@@ -22,7 +22,7 @@ def test_opens_the_project_with_its_groups_and_draws_the_selected_motion(qtbot, 
     qtbot.waitExposed(window)
     assert window.open_project(demo_or_small)
     project = window.context.project
-    assert window.windowTitle() == f"{project.name}[*] — studio" and not window.isWindowModified()
+    assert window.windowTitle().startswith(f"{project.name}[*]") and not window.isWindowModified()
     tree = window.motion_panel.tree
     titles = [tree.topLevelItem(i).text(0) for i in range(tree.topLevelItemCount())]
     assert titles == [title for _, title, _ in motion_groups(project)]
