@@ -5,6 +5,7 @@ import json
 import sys
 from pathlib import Path
 
+from studio.model.rig_export import retarget_take, target_rig
 from studio.motion import bvh
 from studio.project import load_project
 from studio.runtime.controls import read_controls_jsonl
@@ -77,12 +78,14 @@ def _stream(take, controller, address: tuple[str, int]) -> None:
 
 
 def perform(project: Path, stream: Path, output: Path | None, report: bool, vmc: str | None = None,
-            fps: float | None = None) -> int:
+            fps: float | None = None, target: Path | None = None) -> int:
     """Re-perform a hand stream (a Leap recording or a take's hand stream recorded by studio) or a
-    controls file; optionally write the take as BVH at `fps` (default: the project's capture rate)
-    and stream it live to a VMC receiver at HOST:PORT."""
+    controls file; optionally write the take as BVH at `fps` (default: the project's capture rate),
+    on the character's skeleton or on the `target` rig's (a BVH file), and stream it live to a VMC
+    receiver at HOST:PORT."""
     try:
         address = None if vmc is None else parse_address(vmc)
+        rig = None if target is None else target_rig(target)
         built = _load_built(project)
         controller = built.controller()
         if _is_controls_file(stream):
@@ -92,7 +95,8 @@ def perform(project: Path, stream: Path, output: Path | None, report: bool, vmc:
             frames, stats = load_stream(stream)
             take = perform_hands(controller, frames, built.hand_driver(controller))
         if output is not None:
-            bvh.save(take.to_motion(built.character, fps or built.capture_fps), output)
+            motion = take.to_motion(built.character, fps or built.capture_fps)
+            bvh.save(motion if rig is None else retarget_take(motion, built.character, rig), output)
         if address is not None:
             _stream(take, controller, address)
     except (ValueError, OSError, DeviceUnavailable) as error:

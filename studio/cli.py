@@ -46,7 +46,7 @@ def _positive(text: str) -> float:
 def _perform(args: argparse.Namespace) -> int:
     from studio.batch import perform
 
-    return perform(args.project, args.input, args.output, args.report, vmc=args.vmc, fps=args.fps)
+    return perform(args.project, args.input, args.output, args.report, vmc=args.vmc, fps=args.fps, target=args.target)
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -74,6 +74,8 @@ def _parser() -> argparse.ArgumentParser:
     perform.add_argument("--input", type=Path, required=True, help="a hand stream (Leap recording .json/.json.lz/.jsonl, "
                          "or a take's .hands.jsonl) or a controls file (JSON Lines with dt, theta, phi, t, s, execute)")
     perform.add_argument("--output", type=Path, help="write the take as BVH on the character's skeleton")
+    perform.add_argument("--target", type=Path, metavar="RIG.bvh", help="write the take on this BVH file's skeleton "
+                         "(mapped by joint roles: its proportions, channel orders and units, feet on the floor)")
     perform.add_argument("--fps", type=_positive, metavar="N", help="frames per second of the BVH, one frame "
                          "every 1/N s of the performance's time (default: the project's capture rate)")
     perform.add_argument("--report", action="store_true", help="print per-action counts and the path length")

@@ -6,6 +6,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -18,7 +19,7 @@ from studio.motion.roles import detect_roles
 from studio.motion.rotations import matrix_to_euler
 from studio.motion.units import leg_length
 
-from conftest import DATA
+DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
 
 BANDAI = "bandai/walk/dataset-1_walk_normal_001.bvh"
 RIGS = {

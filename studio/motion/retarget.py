@@ -31,7 +31,7 @@ import numpy as np
 from .motion import Motion
 from .rig import ANCHORS, Rig, anchor_joints
 from .rotations import matrix_to_euler, rotation_share
-from .skeleton import POSITION_CHANNELS
+from .skeleton import Skeleton
 from .units import leg_length, segment_length
 
 _FLEXIBLE = ("chest", "neck", "head")
@@ -43,15 +43,7 @@ BODY_TOLERANCE = 0.10
 """Largest relative difference of a body bone / leg length between two skeletons that still fit."""
 
 
-def _ancestors(parents: np.ndarray, j: int) -> list[int]:
-    out, j = [], int(parents[j])
-    while j >= 0:
-        out.append(j)
-        j = int(parents[j])
-    return out
-
-
-def _chains(parents: np.ndarray, anchors: dict[str, int]) -> dict[str, list[int]]:
+def _chains(skeleton: Skeleton, anchors: dict[str, int]) -> dict[str, list[int]]:
     """Anchor -> the joints strictly between it and the anchor above it, top to bottom (none for the pelvis)."""
     joints = set(anchors.values())
     chains = {}
@@ -59,7 +51,7 @@ def _chains(parents: np.ndarray, anchors: dict[str, int]) -> dict[str, list[int]
         if name == "pelvis":
             continue
         between = []
-        for a in _ancestors(parents, j):
+        for a in skeleton.ancestors(j):
             if a in joints:
                 break
             between.append(a)
@@ -91,11 +83,11 @@ class RoleMap:
 
     @cached_property
     def _source_chains(self) -> dict[str, list[int]]:
-        return _chains(self.source.skeleton.parents, {a: s for a, (s, _) in self.pairs.items()})
+        return _chains(self.source.skeleton, {a: s for a, (s, _) in self.pairs.items()})
 
     @cached_property
     def _target_chains(self) -> dict[str, list[int]]:
-        return _chains(self.target.skeleton.parents, {a: t for a, (_, t) in self.pairs.items()})
+        return _chains(self.target.skeleton, {a: t for a, (_, t) in self.pairs.items()})
 
     @cached_property
     def _above(self) -> dict[str, str]:
@@ -108,7 +100,7 @@ class RoleMap:
     @staticmethod
     def _unused(rig: Rig, joints: list[int], chains: dict[str, list[int]]) -> list[str]:
         kept = set(joints) | {j for chain in chains.values() for j in chain}
-        kept |= set(_ancestors(rig.skeleton.parents, rig.anchors["pelvis"]))
+        kept |= set(rig.skeleton.ancestors(rig.anchors["pelvis"]))
         return [n for j, n in enumerate(rig.skeleton.names) if j not in kept]
 
     @property
@@ -174,7 +166,7 @@ def retarget(motion: Motion, mapping: RoleMap) -> Motion:
     source, target = mapping.source.skeleton, mapping.target.skeleton
     if not source.same_layout(motion.skeleton):
         raise ValueError("the motion is not on the map's source skeleton")
-    frames, parents = motion.num_frames, target.parents
+    frames = motion.num_frames
     positions, world_s = motion.global_transforms()
     world = {a: world_s[:, s] @ mapping.corrections[a] for a, (s, _) in mapping.pairs.items()}
     local = np.broadcast_to(np.eye(3), (frames, target.num_joints, 3, 3)).copy()
@@ -195,12 +187,12 @@ def retarget(motion: Motion, mapping: RoleMap) -> Motion:
         else:
             local[:, t] = turn
     translations = np.broadcast_to(target.offsets, (frames, target.num_joints, 3)).copy()
-    movers = [j for j in [pelvis] + _ancestors(parents, pelvis) if set(target.channels[j]) & set(POSITION_CHANNELS)]
-    if not movers:
+    mover = target.mover(pelvis)
+    if mover is None:
         raise ValueError(f"the target skeleton has no position channels on its pelvis "
                          f"{target.names[pelvis]!r} or above it: its body cannot move")
     rest = target.rest_positions()
     goal = positions[:, mapping.pairs["pelvis"][0]] * mapping.scale
-    translations[:, movers[0]] = goal - rest[pelvis] + target.offsets[movers[0]]
+    translations[:, mover] = goal - rest[pelvis] + target.offsets[mover]
     euler = matrix_to_euler(local, [target.rotation_order(j) for j in range(target.num_joints)])
     return Motion(target, translations, euler, motion.frame_time)

@@ -52,6 +52,18 @@ class Skeleton:
         lengths[self.parents < 0] = 0.0
         return lengths
 
+    def ancestors(self, j: int) -> list[int]:
+        """The joints above `j`, its parent first."""
+        out, j = [], int(self.parents[j])
+        while j >= 0:
+            out.append(j)
+            j = int(self.parents[j])
+        return out
+
+    def mover(self, j: int) -> int | None:
+        """The joint whose position channels move joint `j`: itself or the nearest above it with some."""
+        return next((k for k in [j, *self.ancestors(j)] if set(self.channels[k]) & set(POSITION_CHANNELS)), None)
+
     def rest_positions(self) -> np.ndarray:
         """(J, 3) joint positions with every rotation zero (offsets summed down the tree), file units."""
         positions = np.zeros((self.num_joints, 3))

@@ -1,4 +1,4 @@
-"""Export a take: where to, and at what frame rate (one row per option, so more can join)."""
+"""Export a take: where to, at what frame rate, on which skeleton (one row per option, so more can join)."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -17,11 +17,12 @@ from PySide6.QtWidgets import (
 
 
 class ExportDialog(QDialog):
-    """`path` and `fps` once accepted; OK is enabled while a file name is given."""
+    """`path`, `fps` and `target` once accepted; OK is enabled while a file name is given."""
 
     def __init__(self, name: str, fps: float, parent=None):
         super().__init__(parent)
         self.setWindowTitle(f"Export {name}")
+        self.setMinimumWidth(560)
         self.file = QLineEdit(str(Path.home() / Path(name).name))
         browse = QPushButton("Browse…")
         browse.clicked.connect(self._browse)
@@ -38,9 +39,22 @@ class ExportDialog(QDialog):
         self.rate.setValue(fps)
         self.rate.setToolTip("One frame every 1/N s of the performance's real time; the default is the "
                              "project's capture rate")
+        self.rig = QLineEdit()
+        self.rig.setPlaceholderText("the character's own")
+        self.rig.setToolTip("A BVH file of another rig (CMU, Mixamo, 3ds Max…): the take is mapped onto its "
+                            "skeleton by joint roles, in its proportions, channel orders and units, feet on the floor")
+        pick = QPushButton("Browse…")
+        pick.clicked.connect(self._browse_rig)
+        rig_row = QHBoxLayout()
+        rig_row.setContentsMargins(0, 0, 0, 0)
+        rig_row.addWidget(self.rig, 1)
+        rig_row.addWidget(pick)
+        rig = QWidget()
+        rig.setLayout(rig_row)
         self.form = QFormLayout(self)
         self.form.addRow("File", where)
         self.form.addRow("Frame rate", self.rate)
+        self.form.addRow("Skeleton", rig)
         self.buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel)
         self.buttons.accepted.connect(self.accept)
         self.buttons.rejected.connect(self.reject)
@@ -55,6 +69,17 @@ class ExportDialog(QDialog):
     @property
     def fps(self) -> float:
         return self.rate.value()
+
+    @property
+    def target(self) -> Path | None:
+        """The rig to play the take on (a BVH file), None for the character's own skeleton."""
+        return Path(self.rig.text()).expanduser() if self.rig.text().strip() else None
+
+    def _browse_rig(self) -> None:
+        path, _ = QFileDialog.getOpenFileName(self, "Export onto the skeleton of", self.rig.text(),
+                                              "BVH (*.bvh *.BVH)")
+        if path:
+            self.rig.setText(path)
 
     def _browse(self) -> None:
         path, _ = QFileDialog.getSaveFileName(self, "Export take", self.file.text(), "BVH (*.bvh)")

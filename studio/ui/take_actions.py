@@ -1,5 +1,6 @@
 """What the take panel's buttons do: record into the project's takes/ (an undoable record), replay
-a take's controls, export a take's BVH. The recording itself is `studio.runtime.recorder`."""
+a take's controls, export a take's BVH (on the character's skeleton or another rig's). The recording
+itself is `studio.runtime.recorder`."""
 from __future__ import annotations
 
 from collections.abc import Callable
@@ -7,6 +8,8 @@ from pathlib import Path
 
 from PySide6.QtWidgets import QWidget
 
+from studio.model.character import character_of
+from studio.model.rig_export import retarget_take, target_rig
 from studio.motion import bvh
 from studio.project import commands
 from studio.runtime.controls import read_controls_jsonl
@@ -99,23 +102,29 @@ class TakeActions:
             self.replaying = False
             self.say("Replay finished.")
 
-    def export(self, index: int, path: Path, fps: float) -> None:
-        """Write a take to `path` as BVH at `fps` frames per second of its real time."""
+    def export(self, index: int, path: Path, fps: float, target: Path | None = None) -> None:
+        """Write a take to `path` as BVH at `fps` frames per second of its real time, on the
+        character's skeleton or on the `target` rig's (a BVH file, rig_export.py)."""
         record = self.context.project.performance.takes[index]
         try:
             motion = take_motion(self.context.project.folder, record, fps)
+            if target is not None:
+                character = self.built.character if self.built is not None and \
+                    self.built.character.skeleton.same_layout(motion.skeleton) else character_of(motion)
+                motion = retarget_take(motion, character, target_rig(target))
             bvh.save(motion, path)
         except (ValueError, OSError) as error:
             self.say(f"Could not export {record['file']}: {error}")
             return
-        self.say(f"Exported {record['file']} to {path} ({motion.num_frames} frames at {fps:g} fps).")
+        onto = "" if target is None else f" on the skeleton of {target.name}"
+        self.say(f"Exported {record['file']} to {path}{onto} ({motion.num_frames} frames at {fps:g} fps).")
 
     def open_export(self, index: int) -> ExportDialog:
         """The export dialog for a take (file, frame rate: the project's capture rate by default)."""
         record = self.context.project.performance.takes[index]
         fps = self.built.capture_fps if self.built is not None else record.get("fps", 30.0)
         dialog = ExportDialog(Path(record["file"]).name, fps, self.parent)
-        dialog.accepted.connect(lambda: self.export(index, dialog.path, dialog.fps))
+        dialog.accepted.connect(lambda: self.export(index, dialog.path, dialog.fps, dialog.target))
         dialog.finished.connect(dialog.deleteLater)
         dialog.open()
         return dialog
