@@ -162,6 +162,6 @@ def test_stop_is_prompt_and_frees_the_port():
 
 
 def test_missing_python_osc_says_which_extra(monkeypatch):
-    monkeypatch.setitem(sys.modules, "pythonosc.dispatcher", None)
+    monkeypatch.setitem(sys.modules, "pythonosc.osc_packet", None)
     with pytest.raises(DeviceUnavailable, match=r"pip install 'handpuppet-studio\[osc\]'"):
         OscDevice()

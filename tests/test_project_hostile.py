@@ -131,6 +131,16 @@ def test_a_lone_surrogate_is_refused_at_load_and_in_edits(tmp_path):
     assert load_project(tmp_path) == project
 
 
+def test_an_integer_too_large_for_a_float_is_refused_in_an_edit(tmp_path):
+    """float(10**400) raises OverflowError, which the checkers let out."""
+    _write(tmp_path, _v1_data(tmp_path))
+    project = load_project(tmp_path)
+    with pytest.raises(ProjectError, match=r"performance\.filter_window_ms: expected a number >= 0"):
+        project.set_setting("filter_window_ms", 10**400)
+    with pytest.raises(ProjectError, match=r"action_models\[1\]\.radius: expected \"auto\" or a number > 0"):
+        project.set_selection_radius("kick", -(10**400))
+
+
 def test_the_autosave_is_read_as_carefully(tmp_path):
     data = _v1_data(tmp_path)
     _write(tmp_path, data)

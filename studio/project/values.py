@@ -94,7 +94,7 @@ class Scalar:
     def __call__(self, value: Any, at: str) -> Any:
         try:
             return self.convert(value)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):  # OverflowError: an int too large for a float
             fail(at, self.expected, value)
 
 
@@ -157,7 +157,7 @@ def any_of(*checkers: Scalar) -> Scalar:
         for checker in checkers:
             try:
                 return checker.convert(value)
-            except (TypeError, ValueError):
+            except (TypeError, ValueError, OverflowError):
                 pass
         raise ValueError
 

@@ -133,8 +133,8 @@ def calibrate_hand(
     neutral the median neutral angle, bent / extended the largest / smallest sweep angle, each
     kept at least 5° away from neutral.
     """
-    neutral = [h for h in neutral if h.is_finite()]
-    sweep = [h for h in sweep if h.is_finite()]
+    neutral = [h for h in neutral if h.is_valid()]
+    sweep = [h for h in sweep if h.is_valid()]
     if not neutral or not sweep:
         raise ValueError("calibration needs finite neutral and sweep samples")
     default = HandCalibration.default(side)

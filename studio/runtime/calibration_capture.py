@@ -40,7 +40,7 @@ class CalibrationCapture:
             self.spans[key] = frame.timestamp - self._start
             for side in SIDES:
                 hand = frame.hand(side)
-                if hand is not None and hand.is_finite():
+                if hand is not None and hand.is_valid():
                     self.samples[key][side].append(hand)
             if self.spans[key] >= duration:
                 self.current = None

@@ -13,6 +13,8 @@ import numpy as np
 FINGERS = ("thumb", "index", "middle", "ring", "pinky")
 JOINTS = ("mcp", "pip", "dip", "tip")
 SIDES = ("left", "right")
+MAX_VALUE = 1e6
+"""The largest magnitude of a usable sample value: a kilometre, in the Leap's millimetres."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -43,13 +45,14 @@ class HandState:
         else:
             object.__setattr__(self, "finger_bends", _array(self.finger_bends, (5,), "finger_bends"))
 
-    def is_finite(self) -> bool:
-        """True when no value of this sample is NaN or infinite."""
+    def is_valid(self) -> bool:
+        """True when every value of this sample is finite and within ±MAX_VALUE (NaN fails), so
+        the differences, norms and filters computed from it stay finite."""
         fingers = self.finger_joints if self.finger_joints is not None else self.finger_bends
         return bool(
-            np.isfinite(self.confidence)
-            and np.isfinite(self.palm_position).all()
-            and np.isfinite(fingers).all()
+            abs(self.confidence) <= MAX_VALUE
+            and (np.abs(self.palm_position) <= MAX_VALUE).all()
+            and (np.abs(fingers) <= MAX_VALUE).all()
         )
 
 

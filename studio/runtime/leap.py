@@ -8,9 +8,10 @@ WebSocket): `timestamp` in µs, `hands[]` (`id`, `type` "left"/"right", `palmPos
 WebSocket messages (one JSON text each; the `{"serviceVersion": ..., "version": 6}` greeting and
 `event` messages are skipped), or a `.jsonl` capture of such messages, one per line.
 
-Bad input inside a stream never raises: a malformed message or frame, a hand with NaN values
-or missing fingers, a second hand of the same side are counted in ParseStats and skipped (the
-frame keeps its other hand). Only a file that is not a recording at all raises LeapFormatError.
+Bad input inside a stream never raises: a malformed message or frame (also JSON nested past
+Python's limit, or a number too large for a float), a hand with NaN or absurd values (beyond
+±hands.MAX_VALUE) or missing fingers, a second hand of the same side are counted in ParseStats
+and skipped (the frame keeps its other hand). Only a file that is not a recording at all raises LeapFormatError.
 """
 from __future__ import annotations
 
@@ -40,7 +41,7 @@ class ParseStats:
     skipped: int = 0  # non-frame messages: greeting, events
     malformed: int = 0  # messages or frames that could not be read
     hands: int = 0  # hands returned
-    nan_hands: int = 0  # hands dropped for NaN / infinite values
+    nan_hands: int = 0  # hands dropped for NaN, infinite or absurd values (hands.MAX_VALUE)
     bad_hands: int = 0  # hands dropped as malformed or with fingers missing
     duplicate_hands: int = 0  # a second hand of a side already seen in the frame
     missing_left: int = 0  # frames returned without a left hand
@@ -83,7 +84,7 @@ def parse_frame(obj, stats: ParseStats | None = None) -> HandFrame | None:
         pointables = obj.get("pointables", [])
         if not (math.isfinite(timestamp) and isinstance(hands, list) and isinstance(pointables, list)):
             raise ValueError("bad frame")
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):  # OverflowError: an integer too large for a float
         stats.malformed += 1
         return None
     fingers: dict[object, dict[int, dict]] = defaultdict(dict)
@@ -100,10 +101,10 @@ def parse_frame(obj, stats: ParseStats | None = None) -> HandFrame | None:
             if side not in SIDES:
                 raise ValueError(f"hand type {side!r}")
             state = _parse_hand(hand, fingers[hand.get("id")])
-        except (KeyError, TypeError, ValueError):
+        except (KeyError, TypeError, ValueError, OverflowError):
             stats.bad_hands += 1
             continue
-        if not state.is_finite():
+        if not state.is_valid():
             stats.nan_hands += 1
         elif side in found:
             stats.duplicate_hands += 1
@@ -120,7 +121,7 @@ def parse_message(text: str | bytes, stats: ParseStats | None = None) -> HandFra
     """One WebSocket message (JSON text) -> HandFrame, or None for a greeting, event or bad text."""
     try:
         obj = json.loads(text)
-    except (ValueError, TypeError):  # JSONDecodeError and UnicodeDecodeError are ValueErrors
+    except (ValueError, TypeError, RecursionError):  # JSONDecodeError, UnicodeDecodeError: ValueErrors
         stats = stats if stats is not None else ParseStats()
         stats.messages += 1
         stats.malformed += 1

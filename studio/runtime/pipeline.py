@@ -101,7 +101,7 @@ class InputPipeline:
             ])
 
     def _raw_inputs(self, side: str, hand: HandState | None) -> np.ndarray | None:
-        if hand is None or not hand.is_finite() or hand.confidence < self.settings.min_confidence:
+        if hand is None or not hand.is_valid() or hand.confidence < self.settings.min_confidence:
             return None
         calibration = self.calibration.hand(side)
         raw = dof_values(calibration.normalise_position(hand.palm_position), calibration.bends(hand))

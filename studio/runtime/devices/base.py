@@ -90,7 +90,9 @@ class DeviceClock:
 
         The offset is re-taken at this frame when the device clock goes back, or leaps ahead
         of the arrivals by more than max_jump_s from one frame to the next (a device restart);
-        a slow drift between the clocks is kept, so that it shows in the latencies."""
+        a slow drift between the clocks is kept, so that it shows in the latencies. The result
+        is held at the last frame's where rounding would put it before (one ulp after a jump,
+        or all of it for an absurd stamp such as 1e294 s, where device_time + offset is 0)."""
         if self._offset is not None and not (
             0 <= device_time - self._last_device <= arrival - self._last_arrival + self.max_jump_s
         ):
@@ -98,7 +100,7 @@ class DeviceClock:
         if self._offset is None:
             self._offset = max(arrival, self._last_mapped) - device_time
         self._last_device, self._last_arrival = device_time, arrival
-        self._last_mapped = device_time + self._offset
+        self._last_mapped = max(device_time + self._offset, self._last_mapped)
         return self._last_mapped
 
 

@@ -5,9 +5,9 @@ ws://127.0.0.1:6437/v6.json. It greets with {"serviceVersion": ..., "version": 6
 one JSON frame per tracking frame. Like LeapJS, the client says after connecting
 {"enableGestures": false}, {"background": <bool>} (frames also while another application has
 the focus) and {"focused": true}. Frames are parsed by studio.runtime.leap.parse_message; bad
-ones are counted in `stats` and dropped. When the server goes away the device says
-"disconnected" and connects again by itself, waiting reconnect_min_s, doubling up to
-reconnect_max_s between tries. Needs the optional package websockets (handpuppet-studio[ultraleap]).
+ones are counted in `stats` and dropped. When the server goes away (or anything unforeseen
+breaks the reading of a connection) the device says "disconnected" with the reason and connects
+again by itself, waiting reconnect_min_s, doubling up to reconnect_max_s between tries. Needs the optional package websockets (handpuppet-studio[ultraleap]).
 """
 from __future__ import annotations
 
@@ -69,7 +69,10 @@ class UltraleapDevice(Device):
         self._loop, self._task = asyncio.get_running_loop(), asyncio.current_task()
         try:
             while not self._stopping.is_set():
-                error = await self._read_one_connection()
+                try:
+                    error = await self._read_one_connection()
+                except Exception as unexpected:  # whatever a message did, the device connects again
+                    error = f"{type(unexpected).__name__}: {unexpected}"
                 lost = State.DISCONNECTED if self.connections else State.CONNECTING
                 self._set_state(lost, error)
                 await asyncio.sleep(self._backoff.next())

@@ -114,7 +114,7 @@ def detect_hands(hands, image: np.ndarray, timestamp: float, mirror: bool = True
                                     result.multi_handedness or ()):
         best = label.classification[0]
         side, hand = landmarks_to_hand(_points(points), best.label, _points(world), camera, best.score)
-        if not hand.is_finite():
+        if not hand.is_valid():
             stats.nan_hands += 1
             continue
         if side in found:
