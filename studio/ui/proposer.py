@@ -1,5 +1,6 @@
-"""Proposed marks of the open project's motion files, worked out on a worker thread: every file when a
-project opens, each newly imported one as it is added, with progress. Views read `of_motion`."""
+"""Proposed marks of the open project's motion files, worked out on a worker thread with progress:
+each file as it is imported (added), and the selected motion's when it has none yet. Views read
+`of_motion`."""
 from __future__ import annotations
 
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -34,6 +35,7 @@ class ProposalService(QObject):
         self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix="studio-propose")
         self._finished.connect(self._on_finished)
         context.project_opened.connect(self._on_project_opened)
+        context.motion_selected.connect(self._on_motion_selected)
         context.built_changed.connect(self._next)  # a first build gives the character
         if context.project is not None:
             self._on_project_opened()
@@ -75,12 +77,14 @@ class ProposalService(QObject):
         self._generation += 1
         self._proposals, self._errors, self._queue, self._running = {}, {}, [], None
         self._done = self._total = 0
-        project = self.context.project
-        project.motion_added.connect(self._on_motion_added)
-        self.request(project.motion_path(clip.id) for clip in project.motions)
+        self.context.project.motion_added.connect(self._on_motion_added)
 
     def _on_motion_added(self, motion_id: str, _index: int) -> None:
         self.request([self.context.project.motion_path(motion_id)])
+
+    def _on_motion_selected(self, motion_id: str | None) -> None:
+        if motion_id is not None:
+            self.request([self.context.project.motion_path(motion_id)])
 
     def _next(self) -> None:
         if self._running is not None:

@@ -20,7 +20,8 @@ def _imported(window, qtbot, folder, data_dir, *files):
     service = window.editor.proposals
     qtbot.waitUntil(lambda: not service.busy, timeout=60000)
     seen = []
-    service.progress.connect(lambda done, total: seen.append((done, total)))
+    bar = window.editor.proposal_bar
+    service.progress.connect(lambda done, total: seen.append((done, total, bar.progress.isHidden())))
     window.import_files([data_dir / f for f in files])
     ids = [c.id for c in window.context.project.motions[-len(files):]]
     qtbot.waitUntil(lambda: all(service.of_motion(i) is not None for i in ids), timeout=60000)
@@ -29,15 +30,16 @@ def _imported(window, qtbot, folder, data_dir, *files):
 
 def test_import_proposes_in_the_background_with_progress(qtbot, window, folder, data_dir):
     service, ids, seen = _imported(window, qtbot, folder, data_dir, SWEEP, KICK, WALK)
-    assert seen[-1] == (3, 3) and (1, 3) in seen  # one step per file, to the end
+    assert seen[-1] == (3, 3, True) and (1, 3, False) in seen  # one step per file, shown until the end
     assert [service.of_motion(i).kind.value for i in ids] == ["swing", "kick", "gait"]
-    assert not window.editor.proposal_bar.progress.isVisible()
+    assert window.editor.proposal_bar.progress.isHidden()  # shown only while proposing
 
 
 def test_dashed_marks_and_split_into_examples_undo_as_one_step(qtbot, window, folder, data_dir):
     service, (punch,), _ = _imported(window, qtbot, folder, data_dir, PUNCH)
     context, bar, marks = window.context, window.editor.proposal_bar, window.editor.proposal_marks
     context.select_motion(punch)
+    qtbot.waitUntil(lambda: len(marks.keys) == 5, timeout=60000)
     keys = sorted(line.value() for line in marks.keys)
     assert len(keys) == 5 and abs(keys[0] - 30) <= 3
     assert all(line.pen.style() == Qt.PenStyle.DashLine for line in marks.keys + marks.cuts)
@@ -72,3 +74,22 @@ def test_accept_and_accept_all_keep_the_artists_marks(qtbot, window, folder, dat
     assert context.project.motion(walk).key_frame is None
     window.undo_action.trigger()  # Accept
     assert context.project.motion(kick).trim == (0, 358) and context.project.motion(kick).key_frame == 190
+
+
+def test_a_model_takes_the_proposed_no_return_with_one_click(qtbot, window, folder, data_dir):
+    from studio.project import ActionModelSpec
+
+    service, (punch,), _ = _imported(window, qtbot, folder, data_dir, PUNCH)
+    context, bar = window.context, window.editor.proposal_bar
+    context.select_motion(punch)
+    qtbot.mouseClick(bar.split_button, Qt.MouseButton.LeftButton)
+    jabs = tuple(f"{punch}_{i}" for i in range(1, 5))
+    context.push(commands.add_action_model(context.project, ActionModelSpec(name="jabs", examples=jabs)))
+    context.select_motion(jabs[1])
+    assert not bar.no_return_button.isHidden() and bar.no_return_button.isEnabled()
+    assert bar.no_return_button.text().startswith("No return of jabs: 0.")
+    qtbot.mouseClick(bar.no_return_button, Qt.MouseButton.LeftButton)
+    value = context.project.action_model("jabs").no_return
+    assert 0.45 <= value <= 0.7 and not bar.no_return_button.isEnabled()
+    window.undo_action.trigger()
+    assert context.project.action_model("jabs").no_return == 0.5
