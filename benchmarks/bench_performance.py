@@ -1,15 +1,17 @@
 """Frame rate and input-to-display latency of the performance tab, driven by a replayed recording.
 
     xvfb-run -a -s "-screen 0 1280x1024x24" .venv/bin/python benchmarks/bench_performance.py \\
-        [--project projects/demo] [--recording three-claps] [--seconds 10]
+        [--project projects/demo] [--recording three-claps] [--seconds 10] [--sticks]
 
 Opens the project (default: projects/demo, else the small test project written to a temporary
-folder), shows the PerformanceTab at 1280x800 and drives it with a looped ReplayDevice of a real
-Leap recording for --seconds. Measured by the tab's own FrameMeter: paint intervals (fps) and,
-for every device frame, the time from its arrival on the device thread to the paint that showed
-it (GL frameSwapped). Also timed: the tab's tick (drain, hand pipeline, controller step, set the
-figures) and the GL paint, to say what limits the rate. Exits 1 when a target fails. Not part of
-the test suite.
+folder), shows the PerformanceTab at 1280x800 with the characters drawn as bodies (--sticks: stick
+figures) and drives it with a looped ReplayDevice of a real Leap recording for --seconds. Measured
+by the tab's own FrameMeter: paint intervals (fps) and, for every device frame, the time from its
+arrival on the device thread to the paint that showed it (GL frameSwapped). Also timed: the tab's
+tick (drain, hand pipeline, controller step, set the figures) and the GL paint, to say what limits
+the rate. The peer, a bare pyqtgraph GLViewWidget drawing one stick figure, runs just before and
+just after the tab, and the tab's fps is given as a ratio of their mean. Exits 1 when a target
+fails. Not part of the test suite.
 """
 from __future__ import annotations
 
@@ -25,7 +27,7 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 DATA = REPO.parent / "shared" / "data"
 RECORDINGS = DATA / "hands" / "leapjs-playback"
-TARGETS = {"fps_p50": 30.0, "latency_p95_ms": 40.0}
+TARGETS = {"fps_p50": 60.0, "fps_vs_peer": 1.0, "latency_p50_ms": 20.0, "latency_p95_ms": 30.0}
 
 
 def _project(path: Path | None) -> Path:
@@ -52,16 +54,19 @@ def _stamped(function, events: list, name: str):
 
 
 def _stages(events: list) -> np.ndarray:
-    """Per shown frame (ms): tick, tick end -> paintGL (panels' raster paint), paintGL,
-    paintGL end -> frameSwapped (the window's composition and the buffer swap)."""
+    """Per shown frame (ms): the tick's own work (before it paints), the wait from the tick to
+    paintGL (when the paint is not the tick's own), paintGL, paintGL end -> frameSwapped (the
+    buffer swap, and the window's composition where Qt composes it)."""
     rows, tick, paint = [], None, None
-    for name, start, end in events:
+    for name, start, end in sorted(events, key=lambda event: event[1]):
         if name == "tick":
             tick, paint = (start, end), None
         elif name == "paint" and tick is not None:
             paint = (start, end)
         elif name == "swap" and tick is not None and paint is not None:
-            rows.append((tick[1] - tick[0], paint[0] - tick[1], paint[1] - paint[0], start - paint[1]))
+            inside = paint[0] < tick[1]  # the tick painted at once
+            work = (paint[0] if inside else tick[1]) - tick[0]
+            rows.append((work, 0.0 if inside else paint[0] - tick[1], paint[1] - paint[0], start - paint[1]))
             tick = paint = None
     return 1000 * np.array(rows)
 
@@ -110,6 +115,7 @@ def main() -> int:
     parser.add_argument("--recording", default="three-claps", help="a name in shared/data/hands/leapjs-playback")
     parser.add_argument("--seconds", type=float, default=10.0)
     parser.add_argument("--size", default="1280x800", help="window size, WIDTHxHEIGHT")
+    parser.add_argument("--sticks", action="store_true", help="draw stick figures (View > Stick Figures), not bodies")
     args = parser.parse_args()
     os.environ.setdefault("QT_QPA_PLATFORM", "xcb")
 
@@ -120,6 +126,7 @@ def main() -> int:
     from studio.runtime.timing import FrameMeter
     from studio.ui.app import application
     from studio.ui.context import ProjectContext
+    from studio.ui.display import display_options
     from studio.ui.performance_tab import PerformanceTab
 
     app = application()
@@ -128,8 +135,14 @@ def main() -> int:
     context.open(folder)
     if context.built is None:
         raise SystemExit(f"{folder}: the project does not build")
-    tab = PerformanceTab(context)
+    display_options().set_sticks(args.sticks)
     width, height = (int(v) for v in args.size.split("x"))
+    built = context.built
+    first = context.project.motions[0]  # the peer draws the project's first motion, frame by frame
+    poses = bvh.load(context.project.motion_path(first.id)).global_positions() * built.character.metres_per_unit
+    peer_seconds, parents = min(args.seconds, 5.0), built.character.skeleton.parents
+    peer = [_bare_viewer_fps(app, width, height, peer_seconds, poses, parents)]  # before and after the tab
+    tab = PerformanceTab(context)
     tab.resize(width, height)
     tab.show()
     events: list = []
@@ -157,7 +170,6 @@ def main() -> int:
 
         renderer = GL.glGetString(GL.GL_RENDERER).decode()
         tab.stage.view.doneCurrent()
-    built = context.built
     print(f"project {folder.name}: {built.character.skeleton.num_joints} joints, {len(built.actions)} action "
           f"models; recording {args.recording} looped for {args.seconds:.0f} s; window {args.size}; "
           f"renderer {renderer}; load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
@@ -168,8 +180,7 @@ def main() -> int:
     print(f"latency ms p50 {summary['latency_p50_ms']:6.1f}   p95 {summary['latency_p95_ms']:6.1f}   "
           f"max {latencies.max():6.1f}")
     stages = _stages(events)
-    names = ("tick (drain, pipeline, step, figures)", "panels' raster paint", "paintGL",
-             "composition + swap")
+    names = ("tick (drain, pipeline, step, figures)", "tick end -> paintGL", "paintGL", "paintGL end -> swapped")
     for name, column in zip(names, stages.T):
         print(f"  {name:40s} p50 {np.median(column):6.2f}  p95 {np.percentile(column, 95):6.2f} ms")
     frame = 1000 / summary["fps_p50"]
@@ -177,18 +188,19 @@ def main() -> int:
     pipeline = float(medians.sum())
     largest = names[int(np.argmax(medians))]
     if pipeline < 0.8 * frame:
-        print(f"limited by: the {1000 / tab.timer.interval():.0f} Hz timer (tick-to-swap {pipeline:.1f} ms of each "
-              f"{frame:.1f} ms frame)")
+        print(f"limited by: the wait between frames, the {1000 / tab.timer.interval():.0f} Hz timer or other processes "
+              f"(tick-to-swap {pipeline:.1f} ms of each {frame:.1f} ms frame)")
     else:
         print(f"limited by: the work of a frame, tick-to-swap {pipeline:.1f} ms of each {frame:.1f} ms, most of it "
               f"{largest} ({medians.max():.1f} ms)")
     print("latency = the wait for the next tick (0 to one frame) + tick-to-swap")
-    first = context.project.motions[0]  # the peer draws the project's first motion, frame by frame
-    poses = bvh.load(context.project.motion_path(first.id)).global_positions() * built.character.metres_per_unit
+    figures = "stick figures" if args.sticks else f"bodies ({tab.stage.figure.shape.count} capsules each)"
+    print(f"figures drawn: {figures}")
     tab.close()
-    bare = _bare_viewer_fps(app, width, height, min(args.seconds, 5.0), poses, built.character.skeleton.parents)
-    print(f"peer: a bare pyqtgraph GLViewWidget ({args.size}, one figure, same 60 Hz timer) p50 {bare:6.1f} fps; "
-          f"studio's tab reaches {summary['fps_p50'] / bare:.2f}x of it")
+    peer.append(_bare_viewer_fps(app, width, height, peer_seconds, poses, parents))
+    summary["fps_vs_peer"] = summary["fps_p50"] / np.mean(peer)
+    print(f"peer: a bare pyqtgraph GLViewWidget ({args.size}, one stick figure, 16 ms timer) p50 {peer[0]:.1f} fps "
+          f"before the tab, {peer[1]:.1f} after; studio's tab reaches {summary['fps_vs_peer']:.2f}x of their mean")
     failed = False
     for key, target in TARGETS.items():
         value = summary[key]

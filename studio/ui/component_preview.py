@@ -51,8 +51,8 @@ class FigureRow(ThumbnailView):
     FOV = 35.0  # horizontal field of view, degrees: narrow, so near and far limbs keep their size
     FILL = 0.85  # of the view's height (or width) the row's bounding box takes
 
-    def __init__(self, parent=None):
-        super().__init__(parent)
+    def __init__(self, parent=None, detail: str = "coarse"):
+        super().__init__(parent, detail)
         self.setMinimumSize(120, 100)
         self.figures: list[Figure] = []
         self.ghosts: list[Figure] = []
@@ -80,7 +80,12 @@ class FigureRow(ThumbnailView):
             figure.set_pose(pose + [self.slots[i], 0.0, 0.0])
         for i, (ghost, pose) in enumerate(zip(self.ghosts, ghost_shifted)):
             ghost.set_pose(pose + [self.slots[i], 0.0, 0.0])
-        self.extent = (len(poses) * spacing, float(max(every[:, 1].max(), 0.5)), float(max(every[:, 2].max(), 0.0)))
+        self.set_extent((len(poses) * spacing, float(max(every[:, 1].max(), 0.5)), float(max(every[:, 2].max(), 0.0))))
+
+    def set_extent(self, extent: tuple[float, float, float]) -> None:
+        """Frame `extent` (width, height, reach, metres) rather than the row's own, e.g. the largest
+        of several rows', so that they all show the character at one scale."""
+        self.extent = extent
         self._frame()
 
     def move_figure(self, i: int, pose: np.ndarray, anchor: np.ndarray) -> None:
@@ -150,7 +155,7 @@ class ComponentPreview(QWidget):
         self._columns = 0
         self.sweep_title = QLabel()
         self.sweep_title.setWordWrap(True)
-        self.sweep_view = FigureRow()
+        self.sweep_view = FigureRow(detail="fine")
         self.sweep_view.setMinimumSize(220, 260)
         self.slider = QSlider(Qt.Orientation.Horizontal)
         self.slider.setRange(-100, 100)
@@ -194,6 +199,10 @@ class ComponentPreview(QWidget):
             poses = [pose_of(-unit), self._average, pose_of(unit)]
             title.setText(titles[j])
             row.set_poses(character, hidden, poses, [self._anchor] * 3, [MIN_COLOR, self.average_color, MAX_COLOR])
+        rows = [row for _, _, row in self.cells[:count]]
+        shared = tuple(max(row.extent[i] for row in rows) for i in range(3))
+        for row in rows:  # one scale in every cell: the components compare at a glance
+            row.set_extent(shared)
         self.sweep_view.set_poses(character, hidden, [self._average], [self._anchor], [SWEEP_COLOR],
                                   ghosts=[self._average])
         self._columns = 0
@@ -245,7 +254,9 @@ class ComponentPreview(QWidget):
         changed = j != self.selected
         self.selected = j
         for i, (cell, _, _) in enumerate(self.cells):
-            cell.setStyleSheet(SELECTED_STYLE if i == j else CELL_STYLE)
+            style = SELECTED_STYLE if i == j else CELL_STYLE
+            if cell.styleSheet() != style:  # a new style sheet costs a restyle of the cell
+                cell.setStyleSheet(style)
         self.sweep_title.setText(f"Sweep: {self._titles[j]}")
         self._update_sweep()
         if changed:

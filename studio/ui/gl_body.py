@@ -135,24 +135,31 @@ def _compile(vertex: str, fragment: str) -> int:
     return program
 
 
-def capsule_mesh(rings: int = 4, segments: int = 12) -> tuple[np.ndarray, np.ndarray]:
+def capsule_mesh(rings: int, segments: int) -> tuple[np.ndarray, np.ndarray]:
     """A unit sphere cut at its equator: vertices (V, 4) (x, y, z on the sphere; w = 0 for the lower,
-    start-cap half, 1 for the upper, end-cap half) and triangles (F, 3); the band between the two
-    equator rings becomes the capsule's cylinder."""
+    start-cap half, 1 for the upper, end-cap half) and triangles (F, 3), counter-clockwise seen from
+    outside; the band between the two equator rings becomes the capsule's cylinder. `rings` per
+    half, `segments` around."""
     latitudes = np.concatenate([np.linspace(-np.pi / 2, 0, rings + 1), np.linspace(0, np.pi / 2, rings + 1)])
     ends = np.repeat([0.0, 1.0], rings + 1)
     longitude = np.linspace(0, 2 * np.pi, segments, endpoint=False)
     lat, lon = latitudes[:, None], longitude[None, :]
     vertices = np.stack([np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon), np.sin(lat) + 0 * lon,
                          ends[:, None] + 0 * lon], axis=-1).reshape(-1, 4)
-    ring, seg = np.meshgrid(np.arange(len(latitudes) - 1), np.arange(segments), indexing="ij")
+    bands = len(latitudes) - 1
+    ring, seg = np.meshgrid(np.arange(bands), np.arange(segments), indexing="ij")
     a = ring * segments + seg
     b = ring * segments + (seg + 1) % segments
     c, d = a + segments, b + segments
-    faces = np.concatenate([np.stack([a, b, d], -1).reshape(-1, 3), np.stack([a, d, c], -1).reshape(-1, 3)])
+    lower, upper = np.stack([a, b, d], -1), np.stack([a, d, c], -1)
+    # at the poles one of each pair has two vertices at the pole: leave it out
+    faces = np.concatenate([lower[1:].reshape(-1, 3), upper[:-1].reshape(-1, 3)])
     return vertices.astype(np.float32), faces.astype(np.uint32)
 
 
+DETAIL = {"fine": (4, 12), "coarse": (2, 8)}
+"""Capsule meshes (rings per half, segments around): live views, and the small thumbnails (a
+software renderer pays per triangle: 192 against 64)."""
 QUAD = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], dtype=np.float32)  # counter-clockwise from above
 
 
@@ -163,11 +170,12 @@ class _Resources:
         self.capsule = _compile(CAPSULE_VS, CAPSULE_FS)
         self.shadow = _compile(SHADOW_VS, SHADOW_FS)
         self.ground = _compile(GROUND_VS, GROUND_FS)
-        vertices, faces = capsule_mesh()
-        self.mesh, self.faces, self.quad = (_buffer(GL.GL_ARRAY_BUFFER, vertices),
-                                            _buffer(GL.GL_ELEMENT_ARRAY_BUFFER, faces),
-                                            _buffer(GL.GL_ARRAY_BUFFER, QUAD))
-        self.face_count = faces.size
+        self.meshes = {}
+        for detail, (rings, segments) in DETAIL.items():
+            vertices, faces = capsule_mesh(rings, segments)
+            self.meshes[detail] = (_buffer(GL.GL_ARRAY_BUFFER, vertices),
+                                   _buffer(GL.GL_ELEMENT_ARRAY_BUFFER, faces), faces.size)
+        self.quad = _buffer(GL.GL_ARRAY_BUFFER, QUAD)
 
 
 _RESOURCES: dict = {}
@@ -214,9 +222,9 @@ class BodyItem(GLGraphicsItem.GLGraphicsItem):
     contact shadow (`set_shadow`: blobs (M, 4) x, y, radius, darkness). `alpha` < 1 draws a
     translucent ghost: a depth pass first, so that only its front surface shows."""
 
-    def __init__(self, alpha: float = 1.0, lit: bool = True):
+    def __init__(self, alpha: float = 1.0, lit: bool = True, detail: str = "fine"):
         super().__init__()
-        self.alpha, self.lit = alpha, lit
+        self.alpha, self.lit, self.detail = alpha, lit, detail
         self.instances = np.zeros((0, 12), dtype=np.float32)
         self.blobs = np.zeros((0, 4), dtype=np.float32)
         self._buffers: tuple[int, int] | None = None
@@ -264,28 +272,28 @@ class BodyItem(GLGraphicsItem.GLGraphicsItem):
                               _matrix(self.modelViewMatrix()))
         GL.glUniform1f(GL.glGetUniformLocation(gl.capsule, "u_alpha"), self.alpha)
         GL.glUniform1i(GL.glGetUniformLocation(gl.capsule, "u_lit"), int(self.lit))
-        GL.glBindBuffer(GL.GL_ARRAY_BUFFER, gl.mesh)
+        mesh, faces, count = gl.meshes[self.detail]
+        GL.glBindBuffer(GL.GL_ARRAY_BUFFER, mesh)
         GL.glEnableVertexAttribArray(0)
         GL.glVertexAttribPointer(0, 4, GL.GL_FLOAT, False, 16, None)
         _instanced(self._buffers[0], [(1, 3, 0), (2, 3, 3), (3, 2, 6), (4, 4, 8)], 48)
-        GL.glBindBuffer(GL.GL_ELEMENT_ARRAY_BUFFER, gl.faces)
+        GL.glBindBuffer(GL.GL_ELEMENT_ARRAY_BUFFER, faces)
+        GL.glEnable(GL.GL_CULL_FACE)  # the far side of each capsule: half the triangles
         GL.glDepthMask(True)
-        if self.alpha < 1:  # depth only, then the colour of the nearest surface
-            GL.glColorMask(False, False, False, False)
-            self._draw_capsules(gl)
-            GL.glColorMask(True, True, True, True)
-            GL.glDepthFunc(GL.GL_LEQUAL)
-            GL.glDepthMask(False)
-        self._draw_capsules(gl)
+        passes = [False, True] if self.alpha < 1 else [True]  # a ghost: depth only, then the nearest surface
+        for colour in passes:
+            GL.glColorMask(colour, colour, colour, colour)
+            if colour and len(passes) == 2:
+                GL.glDepthFunc(GL.GL_LEQUAL)
+                GL.glDepthMask(False)
+            GL.glDrawElementsInstanced(GL.GL_TRIANGLES, count, GL.GL_UNSIGNED_INT, None, len(self.instances))
+        GL.glDisable(GL.GL_CULL_FACE)
         GL.glDepthFunc(GL.GL_LESS)
         GL.glDepthMask(True)
         GL.glBindBuffer(GL.GL_ELEMENT_ARRAY_BUFFER, 0)
         _release([1, 2, 3, 4])
         GL.glDisableVertexAttribArray(0)
         GL.glUseProgram(0)
-
-    def _draw_capsules(self, gl: _Resources) -> None:
-        GL.glDrawElementsInstanced(GL.GL_TRIANGLES, gl.face_count, GL.GL_UNSIGNED_INT, None, len(self.instances))
 
     def _paint_shadow(self, gl: _Resources, mvp: np.ndarray) -> None:
         GL.glUseProgram(gl.shadow)

@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 from OpenGL import GL
-from PySide6.QtCore import QRect
 from PySide6.QtGui import QImage, QOffscreenSurface, QOpenGLContext, QSurfaceFormat
 from PySide6.QtOpenGL import QOpenGLFramebufferObject, QOpenGLFramebufferObjectFormat
 
-SAMPLES = 4
-"""Multisampling of the images: thumbnails are small, so smooth edges cost little."""
+SAMPLES = 0
+"""Multisampling of the images: none, it costs a software renderer (Mesa's llvmpipe) 2-4 times the
+image."""
+FRAMEBUFFERS = 4
+"""Framebuffers kept, one per image size: the thumbnails of a tab share a size."""
 
 
 class Offscreen:
@@ -26,7 +28,7 @@ class Offscreen:
         self.context.setShareContext(QOpenGLContext.globalShareContext())
         if not self.context.create():
             raise RuntimeError("no OpenGL context for drawing images of the scenes")
-        self._fbo: QOpenGLFramebufferObject | None = None
+        self._fbos: dict[tuple[int, int], QOpenGLFramebufferObject] = {}
 
     def make_current(self) -> None:
         self.context.makeCurrent(self.surface)
@@ -34,21 +36,22 @@ class Offscreen:
     def render(self, scene, width: int, height: int) -> QImage:
         """A pyqtgraph GL scene (GLViewMixin) drawn at width x height pixels."""
         self.make_current()
-        if self._fbo is None or self._fbo.width() < width or self._fbo.height() < height:
+        fbo = self._fbos.pop((width, height), None)
+        if fbo is None:
             fmt = QOpenGLFramebufferObjectFormat()
             fmt.setAttachment(QOpenGLFramebufferObject.Attachment.Depth)
             fmt.setSamples(SAMPLES)
-            old = (self._fbo.width(), self._fbo.height()) if self._fbo else (0, 0)
-            self._fbo = QOpenGLFramebufferObject(max(width, old[0]), max(height, old[1]), fmt)
-        fbo = self._fbo
+            fbo = QOpenGLFramebufferObject(width, height, fmt)
+        self._fbos[(width, height)] = fbo  # the most recent last
+        while len(self._fbos) > FRAMEBUFFERS:
+            self._fbos.pop(next(iter(self._fbos)))
         fbo.bind()
         GL.glViewport(0, 0, width, height)
         for item in scene.items:
             if not item.isInitialized():
                 item.initialize()
         scene.paint(region=(0, 0, width, height), viewport=(0, 0, width, height))
-        # the image is the framebuffer's lower left corner, the top rows of its (top-down) image
-        image = fbo.toImage(True).copy(QRect(0, fbo.height() - height, width, height))
+        image = fbo.toImage(True)
         fbo.release()
         self.context.doneCurrent()
         return image

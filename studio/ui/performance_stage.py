@@ -80,6 +80,7 @@ class PerformanceStage:
         if changed:  # else nothing is painted
             self._unpainted.extend(arrivals)
             self._drawn = True
+            self.view.paint_now()
 
     def _follow(self, pelvis: np.ndarray, dt: float) -> bool:
         """Ease the camera toward the pelvis over the ground (time constant FOLLOW_S); True if it

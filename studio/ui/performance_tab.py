@@ -285,6 +285,7 @@ class PerformanceTab(QWidget):
 
     def showEvent(self, event) -> None:
         super().showEvent(event)
+        self.timer.setInterval(int(1000 / (self.screen().refreshRate() or RATE_HZ)))  # the display's rate
         self.ticks.restart()
         self.timer.start()
 

@@ -18,9 +18,9 @@ class OffscreenScene(SceneMixin, QObject):
 
     changed = Signal()
 
-    def __init__(self, view: ThumbnailView):
+    def __init__(self, view: ThumbnailView, detail: str):
         super().__init__(view)
-        self._view = view
+        self._view, self.DETAIL = view, detail
         self._furnish()
 
     def width(self) -> int:
@@ -49,13 +49,14 @@ class OffscreenScene(SceneMixin, QObject):
 
 
 class ThumbnailView(QWidget):
-    """Shows `scene` as an image, drawn again when the scene changes or the widget's size does;
+    """Shows `scene` as an image, drawn again when the scene changes or the widget's size does (its
+    bodies' capsule mesh `detail` coarse, as befits a small image, or fine);
     left-drag orbits and the wheel zooms, as in the live view. `rendered` counts the drawings and
     `rendered_at` is when the last one finished (time.perf_counter)."""
 
-    def __init__(self, parent=None):
+    def __init__(self, parent=None, detail: str = "coarse"):
         super().__init__(parent)
-        self.scene = OffscreenScene(self)
+        self.scene = OffscreenScene(self, detail)
         self.scene.changed.connect(self._on_changed)
         self._image: QImage | None = None
         self.rendered, self.rendered_at = 0, 0.0

@@ -12,7 +12,7 @@ import numpy as np
 import pyqtgraph.opengl as gl
 from pyqtgraph.opengl.GLViewWidget import GLViewMixin
 from OpenGL import GL
-from PySide6.QtCore import Qt
+from PySide6.QtCore import QCoreApplication, QEvent, Qt
 from PySide6.QtGui import QSurfaceFormat, QVector3D, QWindow
 from PySide6.QtOpenGL import QOpenGLWindow
 from PySide6.QtWidgets import QWidget
@@ -81,7 +81,7 @@ class Figure:
 
     def __init__(self, scene: SceneMixin, character: Character, color=BODY_COLOR, hidden=(), alpha: float = 1.0):
         self.scene, self.character, self.hidden = scene, character, tuple(int(h) for h in hidden)
-        self.item = BodyItem(alpha)
+        self.item = BodyItem(alpha, detail=scene.DETAIL)
         scene.addItem(self.item)
         self.color = tuple(color)
         self.positions = np.zeros((character.skeleton.num_joints, 3))
@@ -138,6 +138,9 @@ class Figure:
 
 class SceneMixin(GLViewMixin):
     """Characters on a ground under pyqtgraph's orbit camera; framing keeps the character large."""
+
+    DETAIL = "fine"
+    """The capsule mesh of its bodies (`gl_body.DETAIL`)."""
 
     def _furnish(self) -> None:
         self.setBackgroundColor(BACKGROUND)
@@ -217,6 +220,12 @@ class SkeletonView(SceneMixin, QOpenGLWindow):
                     tip, tip - 0.25 * forward - left]
         self.frame_marker.setData(pos=to_gl(np.array(segments)))
         self.frame_marker.setVisible(True)
+
+    def paint_now(self) -> None:
+        """Draw and swap now rather than at the next turn of the event loop: a live pose is on
+        screen a few milliseconds sooner."""
+        if self.isExposed():
+            QCoreApplication.sendEvent(self, QEvent(QEvent.Type.UpdateRequest))
 
     def paintGL(self) -> None:
         GL.glViewport(0, 0, self.deviceWidth(), self.deviceHeight())
