@@ -6,7 +6,6 @@ from __future__ import annotations
 import dataclasses
 import functools
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -19,18 +18,10 @@ from studio.motion.roles import detect_roles
 from studio.motion.rotations import matrix_to_euler
 from studio.motion.units import leg_length
 
-DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
+from test_roles import DATA, FILES
 
 BANDAI = "bandai/walk/dataset-1_walk_normal_001.bvh"
-RIGS = {
-    "cmu": "cmu/jump/01_01.bvh",
-    "xia": "cmu/walk/xia_neutral_01_000.bvh",
-    "cmu_3dsmax": "other-skeletons/cmu-3dsmax_131_03.bvh",
-    "boxing": "other-skeletons/Boxing_Toes.bvh",
-    "mocapbank": "other-skeletons/test_mocapbank.bvh",
-    "freebvh": "other-skeletons/test_freebvh.bvh",
-    "av_walk": "other-skeletons/AV_8Walk_Meredith_HVHA_Rep1.bvh",
-}
+RIGS = {family: path for family, path in FILES.items() if not family.startswith("bandai")}
 ROLE_BONES = [(f"{a}_{s}", f"{b}_{s}") for s in "lr" for a, b in (
     ("clavicle", "upper_arm"), ("upper_arm", "forearm"), ("forearm", "hand"),
     ("hip", "knee"), ("knee", "ankle"), ("ankle", "toes"))] + [("neck", "head")]

@@ -24,14 +24,6 @@ class ExportDialog(QDialog):
         self.setWindowTitle(f"Export {name}")
         self.setMinimumWidth(560)
         self.file = QLineEdit(str(Path.home() / Path(name).name))
-        browse = QPushButton("Browse…")
-        browse.clicked.connect(self._browse)
-        row = QHBoxLayout()
-        row.setContentsMargins(0, 0, 0, 0)
-        row.addWidget(self.file, 1)
-        row.addWidget(browse)
-        where = QWidget()
-        where.setLayout(row)
         self.rate = QDoubleSpinBox()
         self.rate.setRange(1.0, 1000.0)
         self.rate.setDecimals(2)
@@ -43,18 +35,10 @@ class ExportDialog(QDialog):
         self.rig.setPlaceholderText("the character's own")
         self.rig.setToolTip("A BVH file of another rig (CMU, Mixamo, 3ds Max…): the take is mapped onto its "
                             "skeleton by joint roles, in its proportions, channel orders and units, feet on the floor")
-        pick = QPushButton("Browse…")
-        pick.clicked.connect(self._browse_rig)
-        rig_row = QHBoxLayout()
-        rig_row.setContentsMargins(0, 0, 0, 0)
-        rig_row.addWidget(self.rig, 1)
-        rig_row.addWidget(pick)
-        rig = QWidget()
-        rig.setLayout(rig_row)
         self.form = QFormLayout(self)
-        self.form.addRow("File", where)
+        self.form.addRow("File", _with_browse(self.file, self._browse))
         self.form.addRow("Frame rate", self.rate)
-        self.form.addRow("Skeleton", rig)
+        self.form.addRow("Skeleton", _with_browse(self.rig, self._browse_rig))
         self.buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel)
         self.buttons.accepted.connect(self.accept)
         self.buttons.rejected.connect(self.reject)
@@ -88,3 +72,16 @@ class ExportDialog(QDialog):
 
     def _on_file_changed(self, text: str) -> None:
         self.buttons.button(QDialogButtonBox.StandardButton.Ok).setEnabled(bool(text.strip()))
+
+
+def _with_browse(line: QLineEdit, browse) -> QWidget:
+    """A file name's line edit with its Browse… button, as one form field."""
+    button = QPushButton("Browse…")
+    button.clicked.connect(browse)
+    row = QHBoxLayout()
+    row.setContentsMargins(0, 0, 0, 0)
+    row.addWidget(line, 1)
+    row.addWidget(button)
+    field = QWidget()
+    field.setLayout(row)
+    return field

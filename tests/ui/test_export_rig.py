@@ -4,34 +4,17 @@ and writes nothing."""
 from __future__ import annotations
 
 import os
-import shutil
 
 import numpy as np
 import pytest
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QDialogButtonBox
-from test_performance_tab import manual_ticks
+from test_performance_tab import manual_ticks, project_copy, tab  # noqa: F401
 
 from studio.motion import bvh
-from studio.ui.context import ProjectContext
 from studio.ui.export_dialog import ExportDialog
-from studio.ui.performance_tab import PerformanceTab
 
 RIG = "other-skeletons/cmu-3dsmax_131_03.bvh"
-
-
-@pytest.fixture
-def tab(qtbot, small_project, tmp_path):
-    shutil.copy(small_project / "project.json", tmp_path / "project.json")  # same depth: its motion paths resolve
-    context = ProjectContext()
-    context.open(tmp_path)
-    tab = PerformanceTab(context)
-    qtbot.addWidget(tab)
-    tab.resize(1100, 760)
-    tab.show()
-    qtbot.waitExposed(tab)
-    yield tab
-    tab.devices.stop()
 
 
 def _record(tab, qtbot) -> None:
