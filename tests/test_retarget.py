@@ -18,7 +18,7 @@ from studio.motion.roles import detect_roles
 from studio.motion.rotations import matrix_to_euler
 from studio.motion.units import leg_length
 
-from test_roles import DATA, FILES
+from skeleton_files import DATA, FILES
 
 BANDAI = "bandai/walk/dataset-1_walk_normal_001.bvh"
 RIGS = {family: path for family, path in FILES.items() if not family.startswith("bandai")}

@@ -10,19 +10,7 @@ from studio.motion import bvh
 from studio.motion.roles import ROLES, RoleError, detect_roles, name_side
 from studio.motion.skeleton import Skeleton
 
-from conftest import DATA
-
-FILES = {
-    "bandai": "bandai/walk/dataset-1_walk_normal_001.bvh",
-    "bandai_moved_root": "bandai/walk/dataset-1_walk_tired_001.bvh",  # Hips OFFSET z = -452 cm
-    "cmu": "cmu/jump/01_01.bvh",
-    "xia": "cmu/walk/xia_neutral_01_000.bvh",
-    "cmu_3dsmax": "other-skeletons/cmu-3dsmax_131_03.bvh",
-    "boxing": "other-skeletons/Boxing_Toes.bvh",
-    "mocapbank": "other-skeletons/test_mocapbank.bvh",
-    "freebvh": "other-skeletons/test_freebvh.bvh",
-    "av_walk": "other-skeletons/AV_8Walk_Meredith_HVHA_Rep1.bvh",
-}
+from skeleton_files import DATA, FILES
 
 
 def _expected(pelvis, neck, head, clavicle, upper_arm, forearm, hand, hip, knee, ankle, toes, prefix=""):

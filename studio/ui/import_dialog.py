@@ -23,6 +23,7 @@ from PySide6.QtWidgets import (
 )
 
 from studio.motion.rig import ANCHORS
+from studio.project import commands
 from studio.project.importing import FileCheck, import_motions
 
 from .context import ProjectContext
@@ -46,9 +47,11 @@ class ImportDialog(QDialog):
 
     rechecked = Signal(int)
 
-    def __init__(self, context: ProjectContext, checks: list[FileCheck], parent: QWidget | None = None):
+    def __init__(self, context: ProjectContext, checks: list[FileCheck], parent: QWidget | None = None,
+                 ok_text: str | None = None):
+        """ok_text: the OK button's label (default: "Import N motion(s)")."""
         super().__init__(parent)
-        self.context, self.checks = context, list(checks)
+        self.context, self.checks, self.ok_text = context, list(checks), ok_text
         self._overrides: dict[int, dict[str, str]] = {}  # role fixes of refused files, by index
         self.setWindowTitle("Import motions")
         self.resize(900, 560)
@@ -115,7 +118,7 @@ class ImportDialog(QDialog):
         self.files.setCurrentRow(max(row, 0))
         accepted = len(self.accepted_checks())
         ok = self.buttons.button(QDialogButtonBox.StandardButton.Ok)
-        ok.setText(f"Import {accepted} motion(s)")
+        ok.setText(self.ok_text or f"Import {accepted} motion(s)")
         ok.setEnabled(accepted > 0)
 
     def _show(self, index: int) -> None:
@@ -157,3 +160,27 @@ class ImportDialog(QDialog):
             out = ", ".join(mapping.left_out) or "nothing"
             rest = ", ".join(mapping.at_rest) or "none"
             self.left_out.setText(f"Left out of the file: {out}.\nThe character's joints kept at rest: {rest}.")
+
+
+def edit_roles(context: ProjectContext, motion_id: str, parent: QWidget | None = None) -> ImportDialog:
+    """The dialog on an imported clip's file: its mapping onto the character, its roles to fix; OK
+    stores the changed roles in the clip as one undoable step."""
+    project = context.project
+    clip = project.motion(motion_id)
+    path = str(project.motion_path(motion_id))
+    [check] = import_motions(project, [path], overrides={path: dict(clip.joint_roles)}).checks
+    dialog = ImportDialog(context, [check], parent, ok_text="Apply")
+    dialog.setWindowTitle(f"Joint roles of {motion_id}")
+
+    def apply() -> None:
+        new = dialog.checks[0].clip.joint_roles
+        old = project.motion(motion_id).joint_roles
+        steps = [commands.set_motion_joint_role(project, motion_id, role, new.get(role))
+                 for role in sorted(set(old) | set(new)) if old.get(role) != new.get(role)]
+        if steps:
+            context.push(steps[0] if len(steps) == 1 else commands.Macro(f"Set joint roles of {motion_id}", steps))
+
+    dialog.accepted.connect(apply)
+    dialog.finished.connect(dialog.deleteLater)
+    dialog.open()
+    return dialog

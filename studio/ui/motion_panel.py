@@ -15,6 +15,7 @@ from studio.project.references import missing_motions
 
 from .context import ProjectContext
 from .drag import MarkDrag
+from .import_dialog import edit_roles
 from .motion_actions import MotionActions
 from .motion_tree import ID_ROLE, MotionTree
 
@@ -131,10 +132,13 @@ class MotionPanel(QWidget):
         self.orientation = OrientationBox(context)
         self.add_pose_button = QPushButton("Add current frame as pose example")
         self.add_pose_button.setToolTip("Add the pose at the playhead to the pose model's examples")
+        self.roles_button = QPushButton("Joint roles…")
+        self.roles_button.setToolTip("How the file's joints map onto the character's, role by role; fix a role")
         form = QFormLayout(self.marks)
         form.addRow("Base foot", feet)
         form.addRow("Orientation", self.orientation)
         form.addRow(self.add_pose_button)
+        form.addRow(self.roles_button)
 
         layout = QVBoxLayout(self)
         layout.addLayout(buttons)
@@ -151,6 +155,7 @@ class MotionPanel(QWidget):
         self.locate_button.clicked.connect(lambda: self.actions.locate_current(self._missing[0]))
         self.foot.buttonClicked.connect(self._on_foot)
         self.add_pose_button.clicked.connect(self._on_add_pose)
+        self.roles_button.clicked.connect(lambda: edit_roles(self.context, self.context.current_motion, self))
         context.project_opened.connect(self.refresh)
         context.project_changed.connect(self.refresh)
         context.motion_selected.connect(self._on_motion_selected)
@@ -183,6 +188,7 @@ class MotionPanel(QWidget):
         with QSignalBlocker(self.foot):
             (self.left if clip.base_foot == "left" else self.right).setChecked(True)
         self.orientation.show_clip(clip)
+        self.roles_button.setEnabled(clip.id not in self._missing)
         self._refresh_add_pose()
 
     def _on_motion_selected(self, _motion_id) -> None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import os
 
+import numpy as np
 import pytest
 from PySide6.QtWidgets import QComboBox, QDialogButtonBox
 from window_helpers import dialogs, settings_file, window  # noqa: F401
@@ -83,3 +84,29 @@ def test_another_body_is_refused_with_its_reason_and_cancel_changes_nothing(wind
     assert choice.buttons.button(QDialogButtonBox.StandardButton.Ok).text() == "Import 1 motion(s)"
     choice.reject()
     assert project_to_dict(window.context.project) == before and not window.isWindowModified()
+
+
+def test_joint_roles_of_an_imported_motion_are_fixed_later_and_undone(window, qtbot, xia_folder, data_dir):
+    window.open_project(xia_folder)
+    _dialog(window, qtbot, [data_dir / CMU]).accept()
+    project = window.context.project
+    assert window.context.current_motion == "01_01" and project.motion("01_01").joint_roles == {}
+    finger = window.context.character.skeleton.index("LeftHandIndex1")  # under the character's hand, at rest
+    before = window.context.positions("01_01")[:, finger]
+    panel = window.motion_panel
+    assert panel.roles_button.isEnabled()
+    panel.roles_button.click()
+    qtbot.waitUntil(lambda: any(d.windowTitle() == "Joint roles of 01_01" for d in window.findChildren(ImportDialog)))
+    [roles] = [d for d in window.findChildren(ImportDialog) if d.windowTitle() == "Joint roles of 01_01"]
+    ok = roles.buttons.button(QDialogButtonBox.StandardButton.Ok)
+    assert ok.text() == "Apply"
+    with qtbot.waitSignal(roles.rechecked):
+        roles.table.cellWidget(_row(roles, "hand l"), 1).setCurrentText("LeftFingerBase")
+    ok.click()
+    assert project.motion("01_01").joint_roles == {"hand_l": "LeftFingerBase"}
+    assert window.undo_action.text() == "Undo Set joint for hand_l in 01_01"
+    after = window.context.positions("01_01")[:, finger]
+    assert 1000 * np.abs(after - before).max() > 5  # mm: the character's hand turns as the file's finger base
+    window.undo_action.trigger()
+    assert project.motion("01_01").joint_roles == {}
+
