@@ -129,3 +129,17 @@ def test_a_still_stretch_proposes_nothing(data_dir):
     proposal = propose(character, held)
     assert proposal.kind.value == "still" and proposal.examples == ()
     assert propose(character, motion.slice(0, 2)).examples == ()
+
+
+def test_hops_are_jumps_keyed_at_the_top_of_each_flight(data_dir):
+    motion = bvh.load(data_dir / "cmu" / "jump" / "01_01.bvh")  # CMU subject 1: two-foot hops, 120 fps
+    character = character_of(motion)
+    proposal = propose(character, motion)
+    assert proposal.kind.value == "jump" and len(proposal.examples) >= 10
+    tracks = Tracks.of(character, motion)
+    pelvis = tracks.joint("pelvis")[:, 1]
+    airborne = ~tracks.on_ground("l") & ~tracks.on_ground("r")
+    for e in proposal.examples:
+        key, take_off = e.key_frame.value, e.no_return_frame.value
+        assert airborne[key] and airborne[take_off] and not airborne[take_off - 1]  # in the air; leaves at take-off
+        assert pelvis[key] >= pelvis[take_off]  # the top of the flight

@@ -22,7 +22,10 @@ from .tracks import Tracks, smooth
 
 EFFECTORS = ("hand_l", "hand_r", "ankle_l", "ankle_r", "head")
 NAMES = {"hand_l": "left hand", "hand_r": "right hand", "ankle_l": "left foot", "ankle_r": "right foot",
-         "head": "head"}
+         "head": "head", "pelvis": "pelvis"}
+AIRBORNE_S = 0.1
+"""Both feet off the ground together for this long: a jump's flight."""
+BOUNCE_S = 0.25
 UPPER = ("hand_l", "hand_r", "head")
 """The body is in its ready pose when these are at rest (a guard, a sword stance): the feet may shuffle."""
 REST_S = 0.2
@@ -108,6 +111,26 @@ def moving_effector(tracks: Tracks, reach: dict[str, np.ndarray]) -> Effector:
     return Effector((main,), reach[main], False, False)
 
 
+def flights(tracks: Tracks) -> list[tuple[int, int]]:
+    """[start, stop) of every run of frames with both feet off the ground at least `AIRBORNE_S` long;
+    flights less than `BOUNCE_S` apart are one (a stumble on landing)."""
+    airborne = ~tracks.on_ground("l") & ~tracks.on_ground("r")
+    merged: list[tuple[int, int]] = []
+    for a, b in runs(airborne, odd_frames(tracks, AIRBORNE_S)):
+        if merged and a - merged[-1][1] < BOUNCE_S / tracks.frame_time:
+            merged[-1] = (merged[-1][0], b)
+        else:
+            merged.append((a, b))
+    return merged
+
+
+def jumping_pelvis(tracks: Tracks) -> Effector:
+    """A jump's effector: the pelvis, its excursion the height it rises or sinks from rest."""
+    rest = max(1, int(round(REST_S / tracks.frame_time)))
+    height = tracks.joint("pelvis")[:, 1]
+    return Effector(("pelvis",), np.abs(height - np.median(height[:rest])), False, False)
+
+
 @dataclass(frozen=True)
 class Repetition:
     """One action in the take: the effector is far out in [core_start, core_stop); the example is
@@ -134,15 +157,17 @@ def _cores(tracks: Tracks, excursion: np.ndarray, home: np.ndarray) -> list[tupl
     return merged
 
 
-def repetitions(tracks: Tracks, reach: dict[str, np.ndarray], effector: Effector) -> list[Repetition]:
-    """The repetitions of the effector's action, each trimmed (see `_start`, `_stop`)."""
+def repetitions(tracks: Tracks, reach: dict[str, np.ndarray], effector: Effector,
+                cores: list[tuple[int, int]] | None = None) -> list[Repetition]:
+    """The repetitions of the effector's action (or of the given `cores`: a jump's flights), each
+    trimmed (see `_start`, `_stop`)."""
     hold = odd_frames(tracks, READY_S)
     home = held(np.max(list(reach.values()), axis=0) < READY_M, hold)
     ready = held(np.max([reach[r] for r in UPPER], axis=0) < READY_M, hold)
     back = held(np.max([effector.excursion, reach["ankle_l"], reach["ankle_r"]], axis=0) < READY_M, hold)
     speed = smooth(tracks.body_speed, odd_frames(tracks, 0.1))
     settled = held(speed < SETTLED, odd_frames(tracks, SETTLE_S))
-    cores = _cores(tracks, effector.excursion, home)
+    cores = _cores(tracks, effector.excursion, home) if cores is None else cores
     found: list[Repetition] = []
     for i, (a, b) in enumerate(cores):
         low = found[-1].stop if found else 0

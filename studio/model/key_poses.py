@@ -16,6 +16,7 @@ KINDS = {
     "kick": "a kick (a foot leaves the ground)",
     "swing": "a two-handed swing (both hands hold one thing)",
     "bend": "a bend (the head goes down)",
+    "jump": "a jump (both feet leave the ground together)",
 }
 TOLERANCE_S = 0.1
 """A key within this of the best frame is as good (the benchmark's ±3 frames at 30 fps)."""
@@ -71,6 +72,8 @@ def key_pose(tracks: Tracks, effector: Effector, kind: str, rep: Repetition) -> 
         return _extreme(tracks, track[:, 1], a, b, f"the {effector.name}'s highest point")
     if kind == "bend":
         return _extreme(tracks, -track[:, 1], a, b, "the head's lowest point")
+    if kind == "jump":
+        return _extreme(tracks, track[:, 1], a, b, "the pelvis's highest point, the top of the flight")
     if kind == "swing":
         speed = np.linalg.norm(tracks.velocity(track), axis=1)
         key = rep.start + int(np.argmax(speed[rep.start:rep.stop]))

@@ -34,6 +34,10 @@ The criteria, and why:
   far from where the fist goes (the jabs' hips yaw -71...-79° while the fist goes to 0°); else the
   facing at the first frame. Base foot: the foot planted at the key pose; where both are, the one
   that moves less through the example; where neither moves, the left (the convention).
+- **Jumps**. A take in place where both feet leave the ground together for `AIRBORNE_S` is a jump:
+  each flight is a repetition (trimmed as above), its key the pelvis's highest point, its time of no
+  return the take-off (once in the air the jump cannot be taken back), its base foot the left (both
+  feet take off and land together), its orientation the facing at the first frame.
 - **Time of no return**, per action model: where the effector heads back, the first frame after
   the key at which its excursion has fallen `HEADS_BACK` below its value at the key (a wave's hand
   comes down only at the end: its no return is late), in the model's normalised time (METHOD §6's
@@ -52,7 +56,7 @@ from studio.motion.motion import Motion
 
 from . import gait
 from .character import Character
-from .excursions import Effector, Repetition, excursions, moving_effector, repetitions
+from .excursions import Effector, Repetition, excursions, flights, jumping_pelvis, moving_effector, repetitions
 from .key_poses import KINDS, direction, key_pose, kind_of
 from .tracks import Tracks, mean_yaw
 
@@ -135,14 +139,17 @@ def propose(character: Character, motion: Motion) -> MotionProposal:
         return MotionProposal(Proposed("gait", min(1.0, share), why), "feet", _gait_examples(tracks),
                               tracks.frames, tracks.frame_time)
     reach = excursions(tracks)
-    effector = moving_effector(tracks, reach)
+    airborne = flights(tracks)
+    effector = jumping_pelvis(tracks) if airborne else moving_effector(tracks, reach)
     far = float(effector.excursion.max())
     if far < MOVES_M:
         return _nothing(tracks, f"nothing moves: no hand, foot or head goes {100 * MOVES_M:g} cm from where it rests")
-    kind = kind_of(tracks, effector)
-    why = (f"{KINDS[kind]}: the {effector.name} goes farthest from rest ({100 * far:.0f} cm); the pelvis travels "
-           f"in only {100 * share:.0f}% of the frames")
-    examples = tuple(_in_place(tracks, effector, kind, rep, reach) for rep in repetitions(tracks, reach, effector))
+    kind = "jump" if airborne else kind_of(tracks, effector)
+    moved = (f"both feet leave the ground together {len(airborne)} time(s)" if airborne else
+             f"the {effector.name} goes farthest from rest ({100 * far:.0f} cm)")
+    why = f"{KINDS[kind]}: {moved}; the pelvis travels in only {100 * share:.0f}% of the frames"
+    found = repetitions(tracks, reach, effector, airborne or None)
+    examples = tuple(_in_place(tracks, effector, kind, rep, airborne) for rep in found)
     return MotionProposal(Proposed(kind, 0.8, why), effector.name, examples, tracks.frames, tracks.frame_time)
 
 
@@ -224,7 +231,7 @@ def _gait_example(tracks: Tracks, cycle: gait.Cycle, confidence: float, why: str
 
 
 def _in_place(tracks: Tracks, effector: Effector, kind: str, rep: Repetition,
-              reach: dict[str, np.ndarray]) -> ExampleProposal:
+              airborne: list[tuple[int, int]]) -> ExampleProposal:
     key, key_confidence, key_why = key_pose(tracks, effector, kind, rep)
     yaw, yaw_confidence, yaw_why = direction(tracks, effector, kind, rep, key)
     length = rep.stop - rep.start
@@ -232,9 +239,10 @@ def _in_place(tracks: Tracks, effector: Effector, kind: str, rep: Repetition,
     return ExampleProposal(
         trim=Proposed((rep.start, rep.stop), 0.8 if length > 2 * (rep.core_stop - rep.core_start) else 0.6, trim_why),
         key_frame=Proposed(key, key_confidence, key_why),
-        base_foot=_base_foot(tracks, rep, key),
+        base_foot=(Proposed("left", 0.5, "both feet leave the ground and land together: the left, by convention")
+                   if kind == "jump" else _base_foot(tracks, rep, key)),
         orientation=Proposed(float(np.degrees(yaw)), yaw_confidence, yaw_why),
-        no_return_frame=_heads_back(effector, rep, key),
+        no_return_frame=_take_off(rep, airborne, key) if kind == "jump" else _heads_back(effector, rep, key),
         moves_body=_moves_body(tracks, rep.start, rep.stop),
     )
 
@@ -272,6 +280,12 @@ def _heads_back(effector: Effector, rep: Repetition, key: int) -> Proposed:
     frame = key + int(after[0]) if after.size else rep.stop - 1
     return Proposed(frame, 0.7, f"the {effector.name} heads back: {100 * HEADS_BACK:g}% closer to rest than at "
                                 f"the key pose, frame {frame}")
+
+
+def _take_off(rep: Repetition, airborne: list[tuple[int, int]], key: int) -> Proposed:
+    frame = next((a for a, b in airborne if rep.start <= a <= key < b), key)
+    return Proposed(frame, 0.8, f"the take-off: once both feet leave the ground (frame {frame}) the jump goes on "
+                                "by itself")
 
 
 def model_no_return(examples: Sequence[ExampleProposal]) -> Proposed:
