@@ -39,7 +39,7 @@ class Character:
 
     def transforms(self, motion: Motion, frames) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """World positions (N, J, 3) in metres, world (N, J, 3, 3) and local (N, J, 3, 3) rotations."""
-        local = motion.local_rotations()[frames]
+        local = motion.local_rotations(frames)  # only the frames asked: a local frame needs one
         positions, world = forward_kinematics(
             local, motion.translations[frames] * self.metres_per_unit, self.skeleton.parents
         )

@@ -243,11 +243,23 @@ def _diagnose_rows(path, first_line: int, num_channels: int) -> BVHError:
     return BVHError(path, None, "the MOTION block could not be read")
 
 
+def _has_rows(stream) -> bool:
+    """Whether anything but white space follows in `stream`; its position is kept. (np.loadtxt
+    warns on no data, and silencing that with catch_warnings is not thread-safe: files are read
+    on the build thread while the UI thread warns of edits outside commands.)"""
+    start = stream.tell()
+    while chunk := stream.read(1 << 16):
+        if chunk.strip():
+            stream.seek(start)
+            return True
+    return False
+
+
 def _read_rows(path, stream, first_line: int, num_channels: int) -> np.ndarray:
+    if not _has_rows(stream):
+        return np.zeros((0, num_channels))
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", UserWarning)  # numpy: "input contained no data"
-            rows = np.loadtxt(stream, dtype=np.float64, comments=None, ndmin=2)
+        rows = np.loadtxt(stream, dtype=np.float64, comments=None, ndmin=2)
     except UnicodeDecodeError:
         raise
     except ValueError:

@@ -39,9 +39,10 @@ class Motion:
     def rotation_orders(self) -> list[str]:
         return [self.skeleton.rotation_order(j) for j in range(self.skeleton.num_joints)]
 
-    def local_rotations(self) -> np.ndarray:
-        """(F, J, 3, 3) local rotation matrices."""
-        return euler_to_matrix(self.euler, self.rotation_orders)
+    def local_rotations(self, frames=slice(None)) -> np.ndarray:
+        """(F, J, 3, 3) local rotation matrices of every frame, or (N, J, 3, 3) of `frames` (an
+        index array or a slice)."""
+        return euler_to_matrix(self.euler[frames], self.rotation_orders)
 
     def _global_blocks(self):
         """(start, stop, positions, rotations) of `forward_kinematics` over blocks of frames."""

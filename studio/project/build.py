@@ -209,6 +209,7 @@ def build_project(project, progress: Callable[[float, str], None] | None = None,
 
     def anchor(name: str, key: str) -> Anchor | None:
         return earlier.get(key) or anchors.get(name)
+
     report(0.0, "loading the character")
     character = project_character(project)
     if character is None:
@@ -220,6 +221,7 @@ def build_project(project, progress: Callable[[float, str], None] | None = None,
     for i, clip in enumerate(project.motions):
         if clip.id in missing:
             continue
+        report(0.2 * i / len(project.motions), f"reading motion {clip.id!r}")
         motion = motions(clip.id)  # on the character's skeleton, or ModelError naming the clip
         check_trim(clip, motion.num_frames, f"motions[{i}].trim")  # the file may have changed since loading
         frame_times.append(motion.frame_time)

@@ -18,6 +18,7 @@ from .component_preview import (
     component_titles, link_selection,
 )
 from .context import ProjectContext
+from .when_shown import when_shown
 from .drag import MarkDrag
 
 NO_RETURN_COLOR = (232, 163, 58)
@@ -188,8 +189,9 @@ class ActionModelTab(QWidget):
         layout.addWidget(self.statement)
         layout.addWidget(body, 1)
 
-        context.built_changed.connect(self._on_built)
-        context.build_failed.connect(self._on_built)
+        refresh = when_shown(self, self._on_built)  # a hidden tab redraws when shown
+        context.built_changed.connect(refresh)
+        context.build_failed.connect(refresh)
         self._on_built()
 
     def set_model_name(self, name: str) -> None:

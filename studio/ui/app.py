@@ -23,6 +23,7 @@ def run(project: Path) -> int:
     from .main_window import MainWindow
 
     window = MainWindow()
+    window.show()  # at once: the project's models build in the background, with progress below
+    app.processEvents()
     window.open_project(Path(project))
-    window.show()
     return app.exec()

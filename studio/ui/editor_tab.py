@@ -8,6 +8,7 @@ from PySide6.QtWidgets import QSplitter, QVBoxLayout, QWidget
 from studio.model.character import Character, local_frame
 
 from .context import ProjectContext
+from .follow import follow
 from .proposal_bar import ProposalBar
 from .proposal_marks import ProposalMarks
 from .proposer import ProposalService
@@ -53,14 +54,21 @@ class EditorTab(QWidget):
         self.figure: Figure | None = None
         self._figure_character: Character | None = None
         self._framed: str | None = None  # what the camera last framed: a motion id, "" for the average pose
-        for signal in (context.project_opened, context.built_changed, context.motion_selected,
-                       context.frame_changed, context.project_changed):
+        self._shown: tuple | None = None  # what the view shows of the selected motion
+        for signal in (context.project_opened, context.built_changed, context.motion_selected, context.frame_changed):
             signal.connect(self.refresh)
+        clip = {name: self._on_clip_changed for name in (
+            "trim_changed", "base_foot_changed", "orientation_changed", "motion_path_changed", "motion_joint_role_changed")}
+        whole = {name: self.refresh for name in (
+            "pose_example_added", "pose_example_removed", "skeleton_changed", "scale_changed", "joint_role_changed")}
+        follow(context, self, clip | whole)
         context.previews.changed.connect(self._on_preview)
 
     def refresh(self, *_) -> None:
         character = self.context.character
         self._ensure_figure(character)
+        if self.context.current_motion is None or character is None:
+            self._shown = None
         if character is None:
             self.view.frame_marker.setVisible(False)
             return
@@ -77,17 +85,23 @@ class EditorTab(QWidget):
             positions = self.context.positions(motion_id)
             motion = self.context.motion(motion_id)
         except (ValueError, OSError) as error:  # BVHError, or a file that does not fit the character
+            self._shown = None
             self.figure.set_visible(False)
             self.context.message.emit(str(error))
             return
         frame = min(max(self.context.frame, 0), len(positions) - 1)
-        self.figure.set_visible(True)
-        self.figure.set_pose(positions[frame])
         clip, previews = self.context.project.motion(motion_id), self.context.previews
         trim = previews.get(("trim", motion_id), clip.trim)
         orientation = previews.get(("orientation", motion_id), clip.orientation)
         start = frame if self._is_pose_example(motion_id, frame) else trim[0]
         yaw = None if orientation == "auto" else float(orientation)
+        shown = (positions, self.figure, (frame, start, clip.base_foot, yaw))
+        if self._shown is not None and all(a is b for a, b in zip(shown[:2], self._shown[:2])) \
+                and shown[2] == self._shown[2]:
+            return  # e.g. a drag of the trim's end: the view would draw the same again
+        self._shown = shown
+        self.figure.set_visible(True)
+        self.figure.set_pose(positions[frame])
         local = local_frame(character, motion, start, clip.base_foot, yaw)
         self.view.show_frame(local.origin, local.yaw)
         if not self._frame_once(motion_id):
@@ -105,6 +119,11 @@ class EditorTab(QWidget):
         """Fill the view with the character (View ▸ Frame Character, F)."""
         if self.figure is not None and self.figure.visible:
             self.view.frame_character(self.figure, self._figure_character.roles["pelvis"])
+
+    def _on_clip_changed(self, motion_id: str) -> None:
+        """An edit of a motion's marks: the local frame moves when it is the one shown."""
+        if motion_id == self.context.current_motion:
+            self.refresh()
 
     def _on_preview(self, key) -> None:
         """A drag of the orientation or the trim (whose start places the local frame) moves the arrow."""

@@ -2,12 +2,15 @@
 undo/redo, autosave with recovery, drops of motion files and projects, errors in dialogs."""
 from __future__ import annotations
 
+import time
 from datetime import datetime
 from pathlib import Path
 
 from PySide6.QtCore import QSettings, QStandardPaths, Qt
 from PySide6.QtGui import QAction, QCloseEvent, QDragEnterEvent, QDropEvent, QKeySequence
-from PySide6.QtWidgets import QDockWidget, QFileDialog, QLabel, QMainWindow, QMessageBox, QTabWidget, QWidget
+from PySide6.QtWidgets import (
+    QDockWidget, QFileDialog, QLabel, QMainWindow, QMessageBox, QProgressBar, QTabWidget, QWidget,
+)
 
 from studio.project import ProjectError
 from studio.project.autosave import discard_autosave, load_autosave, newer_autosave
@@ -33,6 +36,7 @@ def user_data_folder() -> Path:
     """Where studio keeps the user's files (the demo's copy): the platform's application data folder."""
     return Path(QStandardPaths.writableLocation(QStandardPaths.StandardLocation.AppDataLocation))
 STATUS_MS = 8000
+PROGRESS_S = 0.1
 
 
 def _bvh_files(paths: list[Path]) -> list[Path]:
@@ -67,7 +71,10 @@ class MainWindow(QMainWindow):
         self.motion_panel = MotionPanel(self.context)
         self.motion_dock = self.add_dock(self.motion_panel, "Motion list", Qt.DockWidgetArea.LeftDockWidgetArea)
         self.build_label = QLabel("no project")
+        self.build_bar = QProgressBar(maximum=100, textVisible=False, maximumWidth=120, visible=False)
         self.statusBar().addPermanentWidget(self.build_label)
+        self.statusBar().addPermanentWidget(self.build_bar)
+        self._progress_shown = 0.0
         self._make_menus()
         self.setAcceptDrops(True)
 
@@ -76,6 +83,7 @@ class MainWindow(QMainWindow):
         context.project_opened.connect(self._on_project_opened)
         context.built_changed.connect(self._on_built)
         context.build_failed.connect(self._on_build_failed)
+        context.build_progress.connect(self._on_build_progress)
         context.edit_failed.connect(lambda text: self.status(f"Not changed: {text}"))
         context.message.connect(self.status)
         self.autosaver.written.connect(lambda file: self.status(f"Autosaved to {file}"))
@@ -175,7 +183,7 @@ class MainWindow(QMainWindow):
         side = newer_autosave(folder)
         if side is not None and self._offer_recovery(side):
             try:
-                self.context.set_project(load_autosave(folder), modified=True)
+                self.context.set_project(load_autosave(folder), modified=True, background=True)
             except ProjectError as error:
                 QMessageBox.critical(self, "Cannot recover the autosave", f"{side}\n\n{error}")
             else:
@@ -185,7 +193,7 @@ class MainWindow(QMainWindow):
         elif side is not None:
             discard_autosave(folder)
         try:
-            self.context.open(path)
+            self.context.open(path, background=True)  # the window shows it at once; the models follow
         except (ProjectError, OSError) as error:
             QMessageBox.critical(self, "Cannot open project", f"{project_file(path)}\n\n{error}")
             return False
@@ -299,7 +307,19 @@ class MainWindow(QMainWindow):
         self._enable_project_actions(True)
         self.build_label.setText("building…")
 
+    def _on_build_progress(self, fraction: float, what: str) -> None:
+        """A build under way: its step beside a progress bar in the status bar (at most every
+        PROGRESS_S: each repaint of the bar costs the UI thread a few ms)."""
+        now = time.monotonic()
+        if fraction < 1.0 and now - self._progress_shown < PROGRESS_S:
+            return
+        self._progress_shown = now
+        self.build_label.setText(f"{what}…")
+        self.build_bar.setValue(round(100 * fraction))
+        self.build_bar.setVisible(fraction < 1.0)
+
     def _on_built(self) -> None:
+        self.build_bar.setVisible(False)
         built = self.context.built
         left_out = [name for name in built.skipped if name != "pose model"]
         self.build_label.setText(f"built: pose model k={built.pose.k}, {len(built.actions)} action model(s)"
@@ -307,6 +327,7 @@ class MainWindow(QMainWindow):
         self.build_label.setToolTip("\n".join(f"{name}: {why}" for name, why in built.skipped.items()))
 
     def _on_build_failed(self, message: str) -> None:
+        self.build_bar.setVisible(False)
         stale = " (showing the last built models)" if self.context.built is not None else ""
         self.build_label.setText(f"not built{stale}")
         self.build_label.setToolTip(message)

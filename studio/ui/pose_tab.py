@@ -14,6 +14,8 @@ from studio.project import commands
 
 from .component_preview import ComponentPreview, ComponentTable, component_titles, link_selection
 from .context import ProjectContext
+from .follow import follow
+from .when_shown import when_shown
 
 BAR = (110, 150, 220)
 BAR_SELECTED = (232, 163, 58)
@@ -86,9 +88,12 @@ class PoseModelTab(QWidget):
         layout = QVBoxLayout(self)
         layout.addWidget(splitter)
 
-        context.built_changed.connect(self._on_built)
-        context.build_failed.connect(self._on_build_failed)
-        context.project_changed.connect(self._show_examples)
+        refresh = when_shown(self, self._show_build)  # a hidden tab redraws when shown
+        context.built_changed.connect(refresh)
+        context.build_failed.connect(refresh)
+        self._shown_built = None
+        follow(context, self, {name: self._show_examples
+                         for name in ("pose_example_added", "pose_example_removed", "motion_renamed")})
         if context.built is not None:
             self._on_built()
         elif context.project is not None:
@@ -96,8 +101,16 @@ class PoseModelTab(QWidget):
 
     # --- model -> view -------------------------------------------------------------------------
 
+    def _show_build(self) -> None:
+        """The latest models, and why the last build failed if it did."""
+        if self.context.built is not None and self.context.built is not self._shown_built:
+            self._on_built()
+        if self.context.builder.error is not None:
+            self._on_build_failed(self.context.builder.error)
+
     def _on_built(self) -> None:
         built, spec = self.context.built, self.context.project.pose_model
+        self._shown_built = built
         pose = built.pose
         for view in (self.table, self.preview, self.scree):
             view.setEnabled(True)

@@ -14,6 +14,8 @@ from studio.model.selection import SelectionSpace
 from studio.project import commands
 
 from .context import ProjectContext
+from .follow import follow
+from .when_shown import when_shown
 from .drag import MarkDrag
 
 GOLDEN = (np.sqrt(5.0) - 1.0) / 2.0  # hue step: consecutive models get far-apart hues, none repeats
@@ -138,8 +140,11 @@ class SelectionEditor(QWidget):
         layout.addWidget(self.plot, 1)
         layout.addLayout(bar)
 
-        context.project_opened.connect(self.refresh)
-        context.project_changed.connect(self.refresh)
+        self._refresh_soon = when_shown(self, self.refresh)  # a hidden tab redraws when shown
+        context.project_opened.connect(self._refresh_soon)
+        follow(context, self, {name: self._refresh_soon for name in (
+            "action_model_added", "action_model_removed", "action_model_renamed", "selection_moved",
+            "selection_radius_changed")} | {"setting_changed": self._on_setting})
         if editable:
             context.previews.changed.connect(self._on_preview)
         if context.project is not None:
@@ -184,6 +189,10 @@ class SelectionEditor(QWidget):
         self._show_info()
 
     # --- internals -----------------------------------------------------------------------------
+
+    def _on_setting(self, key: str) -> None:
+        if key == "selection_basis":
+            self._refresh_soon()
 
     def _add(self, name: str, colour: tuple[int, int, int]) -> _ModelItems:
         item = _ModelItems(self.plot.getPlotItem(), name, colour, self.editable)

@@ -12,6 +12,7 @@ from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSpinBox, QStyle
 from studio.project import commands
 
 from .context import ProjectContext
+from .follow import follow
 from .drag import MarkDrag
 
 PLAYHEAD_PEN = pg.mkPen((255, 200, 60), width=2)
@@ -86,7 +87,8 @@ class TimelineView(QWidget):
         self._timer.timeout.connect(self._on_tick)
         context.motion_selected.connect(self._on_motion_selected)
         context.frame_changed.connect(self._on_frame_changed)
-        context.project_changed.connect(self._refresh_marks)
+        follow(context, self, {"trim_changed": self._on_clip_changed, "key_frame_changed": self._on_clip_changed,
+                         "pose_example_added": self._refresh_marks, "pose_example_removed": self._refresh_marks})
         context.project_opened.connect(lambda: self._on_motion_selected(None))
         self._on_motion_selected(None)
 
@@ -167,6 +169,10 @@ class TimelineView(QWidget):
         top = self.plot.getViewBox().viewRange()[1][1]
         self.poses.setData(frames, [0.93 * top] * len(frames))
         self.poses.setVisible(bool(frames))
+
+    def _on_clip_changed(self, motion_id: str) -> None:
+        if motion_id == self.motion_id:
+            self._refresh_marks()
 
     def _on_frame_changed(self, frame: int) -> None:
         with QSignalBlocker(self.playhead), QSignalBlocker(self.frame_box):

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, QPointF, Qt
 from PySide6.QtGui import QWheelEvent
-from window_helpers import dialogs, settings_file, window  # noqa: F401
+from window_helpers import dialogs, open_built, settings_file, window  # noqa: F401
 
 from studio.runtime.controller import ActionState
 from studio.ui.screenshot import figure_views, grab, rect_in, silhouette_share
@@ -21,7 +21,7 @@ def shown(qtbot, window, small_project):
     window.resize(1280, 800)
     window.show()
     qtbot.waitExposed(window)
-    assert window.open_project(small_project)
+    assert open_built(qtbot, window, small_project)
     qtbot.waitUntil(lambda: window.context.built is not None)
     return window
 

@@ -11,7 +11,7 @@ import pytest
 from gui_helpers import drag, pixel
 from PySide6.QtCore import Qt
 from PySide6.QtTest import QTest
-from window_helpers import DEMO, dialogs, settings_file, window  # noqa: F401
+from window_helpers import DEMO, dialogs, open_built, settings_file, window  # noqa: F401
 
 LEFT = Qt.MouseButton.LeftButton
 
@@ -47,7 +47,7 @@ def test_browsing_the_demo_writes_nothing(qtbot, window, demo_copy, seed):
     window.show()
     window.activateWindow()
     qtbot.waitActive(window)  # so that its shortcuts (Ctrl+S) reach it
-    assert window.open_project(demo_copy)
+    assert open_built(qtbot, window, demo_copy)
     context, stack = window.context, window.context.undo.stack
     tree, timeline = window.motion_panel.tree, window.editor.timeline
     rng = random.Random(seed)
@@ -93,11 +93,11 @@ def test_browsing_the_demo_writes_nothing(qtbot, window, demo_copy, seed):
     assert sorted(p.name for p in demo_copy.iterdir()) == sorted(p.name for p in DEMO.iterdir())  # no takes
 
 
-def test_a_write_outside_a_command_is_caught(window, demo_copy):
+def test_a_write_outside_a_command_is_caught(qtbot, window, demo_copy):
     """The rule's guard itself: a mutator called directly (as a preview once did) warns, and the
     tests' filter makes that warning an error."""
     from studio.project.errors import UnrecordedEdit
 
-    window.open_project(demo_copy)
+    open_built(qtbot, window, demo_copy)
     with pytest.warns(UnrecordedEdit, match="outside a command"):
         window.context.project.set_trim("raise_1", 26, 51)

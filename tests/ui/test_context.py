@@ -22,9 +22,9 @@ def test_edits_made_while_the_models_build_are_built_after(qtbot, small_project,
     shutil.copy(small_project / "project.json", tmp_path)
     context = open_context(tmp_path)
     context.push(commands.set_no_return(context.project, "jab", 0.7))
-    qtbot.waitUntil(lambda: context._building, timeout=2000)  # the first build runs on the worker
+    qtbot.waitUntil(lambda: context.builder.running, timeout=2000)  # the first build runs on the worker
     context.push(commands.set_no_return(context.project, "walk", 0.9))
     qtbot.waitUntil(lambda: context.built.action("walk").no_return == 0.9, timeout=8000)
     assert context.built.action("jab").no_return == 0.7
     qtbot.wait(context.REBUILD_DELAY_MS + 500)
-    assert not context._building and context.built.action("walk").no_return == 0.9
+    assert not context.builder.building and context.built.action("walk").no_return == 0.9

@@ -6,7 +6,7 @@ from __future__ import annotations
 from PySide6.QtCore import QMimeData, QPointF, Qt, QUrl
 from PySide6.QtGui import QDragEnterEvent, QDropEvent
 from PySide6.QtWidgets import QApplication, QDialogButtonBox, QProgressDialog
-from window_helpers import dialogs, folder, settings_file, window  # noqa: F401
+from window_helpers import dialogs, folder, open_built, settings_file, window  # noqa: F401
 
 from studio.project import project_to_dict
 from studio.ui.import_dialog import ImportDialog
@@ -21,8 +21,8 @@ def _mime(*paths) -> QMimeData:
     return data
 
 
-def test_a_file_from_the_dialog_is_one_undoable_step(window, folder, dialogs, data_dir):
-    window.open_project(folder)
+def test_a_file_from_the_dialog_is_one_undoable_step(qtbot, window, folder, dialogs, data_dir):
+    open_built(qtbot, window, folder)
     project = window.context.project
     dialogs.files = [str(data_dir / KICK)]
     window.import_action.trigger()
@@ -39,9 +39,9 @@ def test_a_file_from_the_dialog_is_one_undoable_step(window, folder, dialogs, da
     assert dialogs.errors == []
 
 
-def test_a_corrupted_file_and_a_cmu_file_are_refused_and_change_nothing(window, folder, dialogs, data_dir,
+def test_a_corrupted_file_and_a_cmu_file_are_refused_and_change_nothing(qtbot, window, folder, dialogs, data_dir,
                                                                         tmp_path):
-    window.open_project(folder)
+    open_built(qtbot, window, folder)
     before = project_to_dict(window.context.project)
     lines = (data_dir / KICK).read_text().splitlines()
     bad = tmp_path / "corrupted.bvh"
@@ -61,8 +61,8 @@ def test_a_corrupted_file_and_a_cmu_file_are_refused_and_change_nothing(window, 
     assert window.statusBar().currentMessage() == "Imported 0 of 1 motion file(s): 1 refused"  # the corrupted one
 
 
-def test_dropped_files_import_through_the_same_path_with_progress(window, folder, dialogs, data_dir):
-    window.open_project(folder)
+def test_dropped_files_import_through_the_same_path_with_progress(qtbot, window, folder, dialogs, data_dir):
+    open_built(qtbot, window, folder)
     files = [data_dir / KICK, data_dir / CMU, data_dir / "bandai/pose/dataset-1_bow_old_001.bvh"]
     mime = _mime(*files)  # kept alive: the events do not own it
     enter = QDragEnterEvent(QPointF(50, 50), Qt.DropAction.CopyAction, mime, Qt.MouseButton.LeftButton,
@@ -85,8 +85,8 @@ def test_dropped_files_import_through_the_same_path_with_progress(window, folder
     assert dialogs.errors == []
 
 
-def test_a_text_file_is_not_taken(window, folder, tmp_path):
-    window.open_project(folder)
+def test_a_text_file_is_not_taken(qtbot, window, folder, tmp_path):
+    open_built(qtbot, window, folder)
     note = tmp_path / "notes.txt"
     note.write_text("not a motion")
     mime = _mime(note)
@@ -97,8 +97,8 @@ def test_a_text_file_is_not_taken(window, folder, tmp_path):
     assert not enter.isAccepted()
 
 
-def test_referencing_instead_of_copying_is_an_option_kept_in_the_settings(window, folder, data_dir):
-    window.open_project(folder)
+def test_referencing_instead_of_copying_is_an_option_kept_in_the_settings(qtbot, window, folder, data_dir):
+    open_built(qtbot, window, folder)
     assert window.copy_action.isChecked()
     window.copy_action.setChecked(False)
     window.import_files([data_dir / KICK])

@@ -8,7 +8,7 @@ import os
 import numpy as np
 import pytest
 from PySide6.QtWidgets import QComboBox, QDialogButtonBox
-from window_helpers import dialogs, settings_file, window  # noqa: F401
+from window_helpers import dialogs, open_built, settings_file, window  # noqa: F401
 
 from studio.project import Project, UndoStack, project_to_dict, save_project
 from studio.project.importing import import_command, import_motions
@@ -37,7 +37,7 @@ def _row(choice: ImportDialog, role: str) -> int:
 
 
 def test_a_cmu_file_is_shown_mapped_and_imported_with_a_fixed_role(window, qtbot, xia_folder, data_dir, dialogs):
-    window.open_project(xia_folder)
+    open_built(qtbot, window, xia_folder)
     window.show()
     choice = _dialog(window, qtbot, [data_dir / CMU])
     assert choice.files.item(0).text() == "✓ 01_01.bvh — mapped by joint roles"
@@ -71,7 +71,7 @@ def test_a_cmu_file_is_shown_mapped_and_imported_with_a_fixed_role(window, qtbot
 
 
 def test_another_body_is_refused_with_its_reason_and_cancel_changes_nothing(window, qtbot, xia_folder, data_dir):
-    window.open_project(xia_folder)
+    open_built(qtbot, window, xia_folder)
     before = project_to_dict(window.context.project)
     choice = _dialog(window, qtbot, [data_dir / "other-skeletons/test_freebvh.bvh",
                                      data_dir / "other-skeletons/cmu-3dsmax_131_03.bvh"])

@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import json
 import os
+import time
 
 import numpy as np
 from gui_helpers import drawn_pixels
-from PySide6.QtCore import QSettings
+from PySide6.QtCore import QSettings, QTimer
 from PySide6.QtGui import QKeySequence
-from window_helpers import Button, demo_or_small, dialogs, folder, settings_file, window  # noqa: F401
+from window_helpers import Button, demo_or_small, dialogs, folder, open_built, settings_file, window  # noqa: F401
 
 from studio.project import commands, load_project
 from studio.project.autosave import autosave_file
@@ -17,17 +18,30 @@ from studio.ui.main_window import MainWindow
 from studio.ui.motion_tree import motion_groups
 
 
-def test_opens_the_project_with_its_groups_and_draws_the_selected_motion(qtbot, window, demo_or_small):
+def test_opens_the_project_at_once_builds_in_the_background_and_draws_the_selected_motion(
+        qtbot, window, demo_or_small):
     window.show()
     qtbot.waitExposed(window)
+    ticks = []
+    timer = QTimer(interval=10, timeout=lambda: ticks.append(time.perf_counter()))
+    timer.start()
+    steps = []
+    window.context.build_progress.connect(lambda fraction, what: steps.append((fraction, what)))
     assert window.open_project(demo_or_small)
     project = window.context.project
     assert window.windowTitle().startswith(f"{project.name}[*]") and not window.isWindowModified()
     tree = window.motion_panel.tree
     titles = [tree.topLevelItem(i).text(0) for i in range(tree.topLevelItemCount())]
-    assert titles == [title for _, title, _ in motion_groups(project)]
+    assert titles == [title for _, title, _ in motion_groups(project)]  # the window shows it at once
     assert titles[0] == "Pose model" and len(titles) == len(project.action_models) + 2
-    assert window.build_label.text().startswith("built: pose model k=")
+    assert window.context.built is None and window.build_label.text() == "building…"
+    opened = time.perf_counter()
+    qtbot.waitUntil(lambda: window.build_label.text().startswith("built: pose model k="), timeout=30000)
+    timer.stop()
+    assert sum(t > opened for t in ticks) >= 3  # the UI thread ran its timers while the models built
+    assert steps and steps[-1] == (1.0, "built") and not window.build_bar.isVisible()
+    assert [f for f, _ in steps] == sorted(f for f, _ in steps)  # the bar only moves forward
+    assert any(what.startswith("building action model") for _, what in steps)
     clip = project.action_models[0].examples[0]
     window.motion_panel.tree.setCurrentItem(window.motion_panel.item(clip))
     assert window.context.current_motion == clip
@@ -37,8 +51,8 @@ def test_opens_the_project_with_its_groups_and_draws_the_selected_motion(qtbot, 
     assert drawn_pixels(window.viewport, (320, 320)) > 100
 
 
-def test_an_edit_marks_the_window_modified_and_save_clears_it(window, folder):
-    window.open_project(folder)
+def test_an_edit_marks_the_window_modified_and_save_clears_it(qtbot, window, folder):
+    open_built(qtbot, window, folder)
     project = window.context.project
     window.context.push(commands.set_key_frame(project, "jab1", 60))
     assert window.isWindowModified()
@@ -58,8 +72,8 @@ def test_undo_and_redo_shortcuts(window):
     assert not window.undo_action.isEnabled() and not window.redo_action.isEnabled()
 
 
-def test_a_refused_edit_changes_nothing_and_says_why(window, folder):
-    window.open_project(folder)
+def test_a_refused_edit_changes_nothing_and_says_why(qtbot, window, folder):
+    open_built(qtbot, window, folder)
     assert not window.context.push(commands.set_key_frame(window.context.project, "jab1", 5))  # outside 52-94
     assert window.context.project.motion("jab1").key_frame == 71 and not window.isWindowModified()
     assert "trim range [52, 94)" in window.statusBar().currentMessage()
@@ -67,7 +81,7 @@ def test_a_refused_edit_changes_nothing_and_says_why(window, folder):
 
 def test_autosave_after_an_edit_and_recovery_on_open(qtbot, window, folder, dialogs, settings_file):
     window.autosaver.after_edit.setInterval(50)
-    window.open_project(folder)
+    open_built(qtbot, window, folder)
     window.context.push(commands.set_base_foot(window.context.project, "walk1", "right"))
     side = autosave_file(folder)
     qtbot.waitUntil(side.exists, timeout=2000)
@@ -77,26 +91,26 @@ def test_autosave_after_an_edit_and_recovery_on_open(qtbot, window, folder, dial
     again = MainWindow(QSettings(str(settings_file), QSettings.Format.IniFormat))
     qtbot.addWidget(again)
     dialogs.answers = [Button.Yes]
-    assert again.open_project(folder)
+    assert open_built(qtbot, again, folder)
     assert dialogs.questions[-1][0] == "Recover unsaved changes?" and str(side) in dialogs.questions[-1][1]
     assert again.context.project.motion("walk1").base_foot == "right" and again.isWindowModified()
     again.save()
     assert not side.exists() and load_project(folder).motion("walk1").base_foot == "right"
 
 
-def test_declining_the_recovery_discards_the_autosave(window, folder, dialogs):
+def test_declining_the_recovery_discards_the_autosave(qtbot, window, folder, dialogs):
     project = load_project(folder)
     project.set_base_foot("walk1", "right")
     from studio.project.autosave import write_autosave
 
     write_autosave(project)
     os.utime(folder / "project.json", (0, 0))
-    assert window.open_project(folder)  # the stub answers No
+    assert open_built(qtbot, window, folder)  # the stub answers No
     assert window.context.project.motion("walk1").base_foot == "left" and not autosave_file(folder).exists()
 
 
-def test_an_unreadable_project_names_the_file_and_keeps_the_open_one(window, folder, tmp_path_factory, dialogs):
-    window.open_project(folder)
+def test_an_unreadable_project_names_the_file_and_keeps_the_open_one(qtbot, window, folder, tmp_path_factory, dialogs):
+    open_built(qtbot, window, folder)
     broken = tmp_path_factory.mktemp("broken")
     (broken / "project.json").write_text('{"schema_version": 1, "motions": [}')
     assert not window.open_project(broken)
@@ -106,7 +120,7 @@ def test_an_unreadable_project_names_the_file_and_keeps_the_open_one(window, fol
 
 
 def test_recent_projects_and_the_window_layout_live_in_qsettings(qtbot, window, folder, settings_file):
-    window.open_project(folder)
+    open_built(qtbot, window, folder)
     window.motion_dock.hide()
     geometry = window.saveGeometry()
     window.close()
@@ -134,8 +148,8 @@ def test_a_new_project_builds_once_it_has_motions(window, tmp_path, dialogs, dat
     assert window.figure is not None and window.context.current_motion == bows[0].stem
 
 
-def test_save_as_keeps_the_motion_files_reachable(window, folder, tmp_path_factory, dialogs):
-    window.open_project(folder)
+def test_save_as_keeps_the_motion_files_reachable(qtbot, window, folder, tmp_path_factory, dialogs):
+    open_built(qtbot, window, folder)
     target = tmp_path_factory.mktemp("deeper") / "a" / "b"
     target.mkdir(parents=True)
     dialogs.folder = str(target)

@@ -11,7 +11,7 @@ from PySide6.QtCore import QEvent, QPointF, Qt
 from PySide6.QtGui import QDragEnterEvent, QDragMoveEvent, QDropEvent
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QAbstractItemView, QApplication
-from window_helpers import dialogs, folder, settings_file, window  # noqa: F401
+from window_helpers import dialogs, folder, open_built, settings_file, window  # noqa: F401
 
 from studio.model.selection import free_position
 from studio.ui.motion_tree import ACTION, POSE
@@ -25,7 +25,7 @@ def editing(qtbot, window, folder):
     window.show()
     window.activateWindow()
     qtbot.waitActive(window)
-    assert window.open_project(folder)
+    assert open_built(qtbot, window, folder)
     return window
 
 

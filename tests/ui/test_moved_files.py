@@ -10,7 +10,7 @@ import pytest
 from gui_helpers import choose, context_menu
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QFileDialog
-from window_helpers import DEMO, dialogs, settings_file, window  # noqa: F401
+from window_helpers import DEMO, dialogs, open_built, settings_file, window  # noqa: F401
 
 from studio.project import load_project
 from studio.project.references import missing_motions
@@ -31,7 +31,7 @@ def test_a_project_with_moved_files_opens_and_locate_finds_them(qtbot, window, m
     window.resize(1400, 900)
     window.show()
     qtbot.waitExposed(window)
-    assert window.open_project(moved) and dialogs.errors == []
+    assert open_built(qtbot, window, moved) and dialogs.errors == []
     context, project = window.context, window.context.project
     gone = missing_motions(project)
     punch = [c.id for c in project.motions if c.path.startswith("motions/punch/")]

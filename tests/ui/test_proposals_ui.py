@@ -4,7 +4,7 @@ marks kept."""
 from __future__ import annotations
 
 from PySide6.QtCore import Qt
-from window_helpers import dialogs, folder, settings_file, window  # noqa: F401
+from window_helpers import dialogs, folder, open_built, settings_file, window  # noqa: F401
 
 from studio.project import commands, project_to_dict
 
@@ -16,7 +16,7 @@ SWEEP = "bandai/slash/dataset-1_slash_normal_002.bvh"  # these three: not in the
 
 def _imported(window, qtbot, folder, data_dir, *files):
     """Open the project, import `files` through the window, wait until their proposals are in."""
-    window.open_project(folder)
+    open_built(qtbot, window, folder)
     service = window.editor.proposals
     qtbot.waitUntil(lambda: not service.busy, timeout=60000)
     seen = []

@@ -7,8 +7,9 @@ from studio.ui.main_window import MainWindow
 def test_main_window_shows_the_average_pose(qtbot, small_project, small_built):
     window = MainWindow()
     qtbot.addWidget(window)
-    assert window.open_project(small_project)
     window.show()
+    assert window.open_project(small_project)
+    qtbot.waitUntil(lambda: window.context.built is not None, timeout=30000)  # built in the background
     qtbot.waitExposed(window)
     view = window.viewport
     image = view.renderToArray((320, 320))  # (h, w, 4) BGRA

@@ -72,3 +72,10 @@ def window(qtbot, dialogs, settings_file) -> MainWindow:
     window = MainWindow(QSettings(str(settings_file), QSettings.Format.IniFormat))
     qtbot.addWidget(window)
     return window
+
+
+def open_built(qtbot, window: MainWindow, path: Path) -> bool:
+    """Open a project as File ▸ Open does, then wait for the models it builds in the background."""
+    opened = window.open_project(path)
+    qtbot.waitUntil(lambda: not window.context.builder.building, timeout=30000)
+    return opened
