@@ -30,6 +30,7 @@ def show_tab(qtbot, window, index: int) -> list:
     """Make tab `index` current and wait until its views show their scenes (thumbnails drawn at
     their size, GL windows swapped once more); its views."""
     window.tabs.setCurrentIndex(index)
+    qtbot.wait(1)  # a tab that was hidden draws its models when shown (when_shown): let it lay them out
     views = figure_views(window)
     swaps = {}
     for view in views:
