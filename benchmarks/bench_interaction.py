@@ -15,8 +15,10 @@ window that lists them does): time to its first paint.
 
 Drag: the Motions tab on --motion; the timeline's key-pose mark and the trim range's end edge
 are dragged by mouse events one frame per step, `--steps` steps each way. A step is timed from the
-mouse-move event to the end of the repaint it causes (the event loop drained). Peer: a bare
-pyqtgraph PlotWidget of the timeline's size with the same curve, an InfiniteLine and a
+mouse-move event to the end of the repaint it causes (the event loop drained, and for the key
+mark, which poses the character at its frame, the 3D view's buffer swap). Peer: stock pyqtgraph in
+a window of the same size, a GLViewWidget drawing one stick figure over a PlotWidget of the
+timeline's size with the same curve, an InfiniteLine (its drag poses the figure) and a
 LinearRegionItem, dragged the same way.
 
 Targets (exit 1 when one fails): drag step median <= 16 ms (a 60 Hz frame) for each mark; first
@@ -35,6 +37,7 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 MOVE_GAP_S = 0.012
+SWAP_WAIT_S = 0.5
 TARGETS = {"key drag step p50 ms": 16.0, "trim drag step p50 ms": 16.0, "first paint s": 0.25,
            "longest stall ms": 100.0}
 
@@ -158,11 +161,12 @@ def _mouse(target, kind, point, buttons) -> None:
     QApplication.sendEvent(target, event)
 
 
-def drag_steps(app, plot, frames: list[float], y: float) -> np.ndarray:
+def drag_steps(app, plot, frames: list[float], y: float, gl_view=None) -> np.ndarray:
     """Press at data (frames[0], y) of a pyqtgraph PlotWidget, move through the other frames (one
-    step each, timed to the end of its repaint) and release; (steps, 2) ms: each step's time, and
-    of it the time the move event's handlers took (the rest is the repaint). Moves are
-    spaced by MOVE_GAP_S: pyqtgraph drops mouse moves closer than 10 ms (its mouseRateLimit)."""
+    step each, timed to the end of its repaint: the event loop drained and, with `gl_view`, that
+    view's next frameSwapped) and release; (steps, 2) ms: each step's time, and of it the time the
+    move event's handlers took (the rest is the repaint). Moves are spaced by MOVE_GAP_S:
+    pyqtgraph drops mouse moves closer than 10 ms (its mouseRateLimit)."""
     from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
 
     view, box = plot.viewport(), plot.getPlotItem().getViewBox()
@@ -170,6 +174,9 @@ def drag_steps(app, plot, frames: list[float], y: float) -> np.ndarray:
     def pixel(x):
         return plot.mapFromScene(box.mapViewToScene(QPointF(x, y)))
 
+    swaps = [0]
+    if gl_view is not None:
+        gl_view.frameSwapped.connect(lambda: swaps.__setitem__(0, swaps[0] + 1))
     held = Qt.MouseButton.LeftButton
     _mouse(view, QEvent.Type.MouseMove, pixel(frames[0]), Qt.MouseButton.NoButton)
     _drain(app, MOVE_GAP_S)
@@ -179,10 +186,12 @@ def drag_steps(app, plot, frames: list[float], y: float) -> np.ndarray:
     times = []
     for x in frames[1:]:
         _drain(app, MOVE_GAP_S)
-        start = time.perf_counter()
+        start, swapped = time.perf_counter(), swaps[0]
         _mouse(view, QEvent.Type.MouseMove, pixel(x), held)
         handled = time.perf_counter()
         app.processEvents()
+        while gl_view is not None and swaps[0] == swapped and time.perf_counter() - start < SWAP_WAIT_S:
+            app.processEvents()  # a GL window paints on its update request, a moment later
         times.append((time.perf_counter() - start, handled - start))
     _drain(app, MOVE_GAP_S)
     _mouse(view, QEvent.Type.MouseButtonRelease, pixel(frames[-1]), Qt.MouseButton.NoButton)
@@ -206,38 +215,56 @@ def measure_drags(app, window, motion_id: str, steps: int) -> dict:
     top = timeline.plot.getPlotItem().getViewBox().viewRange()[1]
     y = 0.5 * (top[0] + top[1])
     key = clip.key_frame
-    key_times = drag_steps(app, timeline.plot, _there_and_back(key, clip.trim[0] + 1, steps), y)
+    key_times = drag_steps(app, timeline.plot, _there_and_back(key, clip.trim[0] + 1, steps), y, window.editor.view)
     _drain(app, 0.3)
     end = clip.trim[1]
     trim_times = drag_steps(app, timeline.plot, _there_and_back(end, key + 2, steps), y)
     _drain(app, 0.3)
-    return {"key": key_times, "trim": trim_times, "size": (timeline.plot.width(), timeline.plot.height()),
-            "curve": timeline.curve.getData(), "frames": (clip.trim, key)}
+    return {"key": key_times, "trim": trim_times, "curve": timeline.curve.getData(), "frames": (clip.trim, key),
+            "positions": context.positions(motion_id), "parents": context.character.skeleton.parents,
+            "size": (timeline.plot.width(), timeline.plot.height())}
 
 
-def peer_drags(app, size, curve, marks, steps: int) -> dict:
-    """A bare pyqtgraph PlotWidget with the same curve, an InfiniteLine and a LinearRegionItem."""
+def peer_drags(app, drags: dict, steps: int) -> dict:
+    """Stock pyqtgraph in one 1400x900 window: a GLViewWidget (grid, one stick figure) over a
+    PlotWidget with the same curve, an InfiniteLine and a LinearRegionItem; the line's drag poses
+    the figure at its frame, as studio's key-pose drag does."""
     import pyqtgraph as pg
+    import pyqtgraph.opengl as gl
+    from PySide6.QtCore import Qt
+    from PySide6.QtWidgets import QSplitter
 
-    trim, key = marks
+    (trim, key), positions, parents = drags["frames"], drags["positions"], drags["parents"]
+    edges = np.array([(p, j) for j, p in enumerate(parents) if p >= 0])
+    window = QSplitter(Qt.Orientation.Vertical)
+    view = gl.GLViewWidget()
+    view.addItem(gl.GLGridItem())
+    figure = gl.GLLinePlotItem(mode="lines", width=3.0, antialias=True)
+    view.addItem(figure)
+    view.setCameraPosition(distance=4.0)
     plot = pg.PlotWidget()
     plot.setMouseEnabled(x=True, y=False)
-    plot.plot(*curve)
+    plot.plot(*drags["curve"])
     region = pg.LinearRegionItem(trim)
     line = pg.InfiniteLine(key, movable=True)
+    line.sigPositionChanged.connect(
+        lambda item: figure.setData(pos=positions[int(round(item.value()))][:, [0, 2, 1]][edges].reshape(-1, 3)))
     plot.addItem(region)
     plot.addItem(line)
-    plot.resize(*size)
-    plot.show()
-    xs, ys = curve
+    window.addWidget(view)
+    window.addWidget(plot)
+    window.resize(1400, 900)
+    window.setSizes([900 - drags["size"][1], drags["size"][1]])
+    window.show()
+    xs, ys = drags["curve"]
     plot.setXRange(0, len(xs) + 1, padding=0.02)
     plot.setYRange(0, max(float(np.max(ys, initial=0.0)), 0.5), padding=0.05)
     _drain(app, 0.5)
     top = plot.getPlotItem().getViewBox().viewRange()[1]
     y = 0.5 * (top[0] + top[1])
-    key_times = drag_steps(app, plot, _there_and_back(key, trim[0] + 1, steps), y)
+    key_times = drag_steps(app, plot, _there_and_back(key, trim[0] + 1, steps), y, view)
     trim_times = drag_steps(app, plot, _there_and_back(trim[1], key + 2, steps), y)
-    plot.close()
+    window.close()
     return {"key": key_times, "trim": trim_times}
 
 
@@ -256,7 +283,7 @@ def main() -> int:
     opened = measure_open(app, folder)
     window = opened.pop("window")
     drags = measure_drags(app, window, args.motion, args.steps)
-    peer = peer_drags(app, drags["size"], drags["curve"], drags["frames"], args.steps)
+    peer = peer_drags(app, drags, args.steps)
     window.close()
 
     print(f"project {args.project} ({len(window.context.project.motions)} motions, "
@@ -271,7 +298,7 @@ def main() -> int:
     for name in ("key", "trim"):
         (ours, handlers), theirs = drags[name].T, peer[name][:, 0]
         print(f"  {name:4s} studio p50 {np.median(ours):6.1f}  p90 {np.percentile(ours, 90):6.1f}  (handlers p50 "
-              f"{np.median(handlers):5.1f}, {len(ours)} steps) | bare pyqtgraph p50 {np.median(theirs):6.1f}  "
+              f"{np.median(handlers):5.1f}, {len(ours)} steps) | stock pyqtgraph p50 {np.median(theirs):6.1f}  "
               f"p90 {np.percentile(theirs, 90):6.1f}  ratio {np.median(ours) / np.median(theirs):.1f}x")
     values = {"key drag step p50 ms": float(np.median(drags["key"][:, 0])),
               "trim drag step p50 ms": float(np.median(drags["trim"][:, 0])),
