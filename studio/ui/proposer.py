@@ -9,7 +9,9 @@ from pathlib import Path
 from PySide6.QtCore import QObject, Signal
 
 from studio.model.proposals import MotionProposal
+from studio.model.pca import ModelError
 from studio.motion.bvh import BVHError
+from studio.project.importing import project_character
 from studio.project.proposing import propose_file
 
 from .context import ProjectContext
@@ -32,11 +34,11 @@ class ProposalService(QObject):
         self._running: Path | None = None
         self._done = self._total = 0
         self._generation = 0
+        self._character = None
         self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix="studio-propose")
         self._finished.connect(self._on_finished)
         context.project_opened.connect(self._on_project_opened)
         context.motion_selected.connect(self._on_motion_selected)
-        context.built_changed.connect(self._next)  # a first build gives the character
         if context.project is not None:
             self._on_project_opened()
 
@@ -74,10 +76,24 @@ class ProposalService(QObject):
         self._next()
 
     def _on_project_opened(self) -> None:
+        self._forget()
+        project = self.context.project
+        project.motion_added.connect(self._on_motion_added)
+        for signal in (project.skeleton_changed, project.scale_changed, project.joint_role_changed):
+            signal.connect(self._on_character_changed)
+
+    def _forget(self) -> None:
+        """Drop every proposal and the queue; a job still running is ignored when it ends."""
         self._generation += 1
         self._proposals, self._errors, self._queue, self._running = {}, {}, [], None
         self._done = self._total = 0
-        self.context.project.motion_added.connect(self._on_motion_added)
+        self._character = None
+
+    def _on_character_changed(self, *_) -> None:
+        """Another skeleton, scale or joint role: the proposals were made for the old character."""
+        self._forget()
+        self.proposed.emit("")
+        self._on_motion_selected(self.context.current_motion)
 
     def _on_motion_added(self, motion_id: str, _index: int) -> None:
         self.request([self.context.project.motion_path(motion_id)])
@@ -89,7 +105,7 @@ class ProposalService(QObject):
     def _next(self) -> None:
         if self._running is not None:
             return
-        character = self.context.character
+        character = self._project_character()
         if not self._queue or character is None:
             self.progress.emit(self._done, self._total)
             if not self._queue:
@@ -100,6 +116,15 @@ class ProposalService(QObject):
         generation = self._generation
         future = self._worker.submit(propose_file, path, character)
         future.add_done_callback(lambda f: self._finished.emit(path, f, generation))
+
+    def _project_character(self):
+        """The character the project's files give now (not the last build's, which lags an edit)."""
+        if self._character is None:
+            try:
+                self._character = project_character(self.context.project)
+            except (ModelError, BVHError, OSError):
+                return None
+        return self._character
 
     def _on_finished(self, path: Path, future: Future, generation: int) -> None:
         if generation != self._generation:  # another project was opened meanwhile

@@ -93,3 +93,13 @@ def test_a_model_takes_the_proposed_no_return_with_one_click(qtbot, window, fold
     assert 0.45 <= value <= 0.7 and not bar.no_return_button.isEnabled()
     window.undo_action.trigger()
     assert context.project.action_model("jabs").no_return == 0.5
+
+
+def test_a_new_scale_proposes_again_for_the_new_character(qtbot, window, folder, data_dir):
+    service, (kick,), _ = _imported(window, qtbot, folder, data_dir, KICK)
+    first = service.of_motion(kick)
+    window.context.select_motion(kick)
+    window.context.push(commands.set_scale(window.context.project, "m"))  # read 100x too large: it runs
+    assert service.of_motion(kick) is None or service.of_motion(kick) is not first
+    qtbot.waitUntil(lambda: service.of_motion(kick) is not None, timeout=60000)
+    assert service.of_motion(kick) is not first and service.of_motion(kick).kind.value == "gait"
