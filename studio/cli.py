@@ -33,6 +33,12 @@ def _build(args: argparse.Namespace) -> int:
     return build(args.project or demo_project(), as_json=args.json)
 
 
+def _install_desktop(args: argparse.Namespace) -> int:
+    from studio.desktop import run
+
+    return run(args.data_home)
+
+
 def _positive(text: str) -> float:
     try:
         value = float(text)
@@ -82,6 +88,9 @@ def _parser() -> argparse.ArgumentParser:
     perform.add_argument("--vmc", metavar="HOST:PORT", nargs="?", const="127.0.0.1:39539",
                          help="stream the take live over the VMC protocol at its real rate (default 127.0.0.1:39539)")
     perform.set_defaults(func=_perform)
+    desktop = sub.add_parser("install-desktop", help="add studio (its .desktop file and icon) to the desktop's menus")
+    desktop.add_argument("--data-home", type=Path, help="where to install (default: $XDG_DATA_HOME or ~/.local/share)")
+    desktop.set_defaults(func=_install_desktop)
     return parser
 
 

@@ -100,3 +100,14 @@ def test_the_installed_studio_reports_its_version_and_builds_its_demo(installed)
                 "app.run = lambda project: print(project) or 0\n"
                 "raise SystemExit(cli.main([]))"], home)
     assert gui.returncode == 0 and gui.stdout.strip() == demo, gui.stderr
+
+
+def test_the_installed_studio_finds_its_icon_desktop_entry_and_readme(wheel, installed):
+    names = set(zipfile.ZipFile(wheel).namelist())
+    assert {"studio/resources/studio.svg", "studio/resources/studio.desktop"} <= names
+    found = _run([str(installed / "bin" / "python"), "-c",
+                  "import studio.bundled as b; print(b.resource('studio.svg')); print(b.checkout());"
+                  "print(len(b.readme())); print('## The editor' in b.readme())"], installed.parent)
+    icon, checkout, length, editor = found.stdout.split()
+    assert Path(icon).is_relative_to(installed) and Path(icon).read_bytes() == (ROOT / "resources/studio.svg").read_bytes()
+    assert checkout == "None" and int(length) > 5000 and editor == "True"  # the README, from the wheel's metadata

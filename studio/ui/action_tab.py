@@ -61,6 +61,8 @@ class TimelineStrip(pg.PlotWidget):
         self.hideButtons()
         self.getAxis("left").hide()
         self.setLabel("bottom", "normalised action time t")
+        self.setToolTip("Every example on one time axis, aligned at the key pose; drag the orange line to set "
+                        "the time of no return")
         self.setMinimumHeight(150)
         self.region = pg.LinearRegionItem((0.5, 1.0), movable=False, brush=(*NO_RETURN_COLOR, 35),
                                           pen=pg.mkPen(None))

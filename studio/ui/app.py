@@ -14,6 +14,7 @@ def application() -> QApplication:
     app = QApplication.instance() or QApplication(sys.argv)
     app.setApplicationName("studio")
     app.setOrganizationName("studio")
+    app.setDesktopFileName("studio")  # resources/studio.desktop: the desktop shows its name and icon
     return app
 
 

@@ -56,6 +56,8 @@ class CalibrationDialog(QDialog):
         self.result = QLabel()
         self.result.setTextFormat(Qt.TextFormat.RichText)
         self.capture_button = QPushButton("Capture")
+        self.capture_button.setToolTip("Record the device's frames for this step while you hold the pose")
+        self.steps.setToolTip("The calibration steps; click one to capture it again")
         self.buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Cancel)
         self.store = self.buttons.addButton("Store calibration", QDialogButtonBox.ButtonRole.AcceptRole)
         layout = QGridLayout(self)

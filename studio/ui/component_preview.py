@@ -163,6 +163,7 @@ class ComponentPreview(QWidget):
         self.slider.setTickPosition(QSlider.TickPosition.TicksBelow)
         self.slider.setTickInterval(50)
         self.slider.valueChanged.connect(self._update_sweep)
+        self.slider.setToolTip("Sweep the selected component's weight from -1 to +1, the others at 0")
         self.sweep_label = QLabel()
         sweep = QVBoxLayout()
         sweep.addWidget(self.sweep_title)
@@ -322,6 +323,7 @@ class ComponentTable(QTableWidget):
         self.setSelectionMode(QTableWidget.SelectionMode.SingleSelection)
         self.setEditTriggers(QTableWidget.EditTrigger.NoEditTriggers)
         self.horizontalHeader().setStretchLastSection(True)
+        self.setToolTip("The principal components: select one to see it below; pick the hand DOF that drives it")
         self.combos: list[QComboBox] = []
 
     def set_model(self, model, dofs: Sequence[str], overrides: dict[str, int]) -> None:
@@ -349,6 +351,8 @@ class ComponentTable(QTableWidget):
             for dof in dofs:
                 combo.addItem(dof, dof)
             combo.setCurrentIndex(0 if pinned is None else 1 + list(dofs).index(pinned))
+            combo.setToolTip(f"The hand DOF that drives PC{j + 1}: auto (by centre-of-mass movement, Eq. 4) "
+                             "or one you pin")
             combo.activated.connect(
                 lambda index, j=j, combo=combo: self.assignment_chosen.emit(j, combo.itemData(index)))
             self.setCellWidget(j, 2, combo)

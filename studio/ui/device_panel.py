@@ -85,15 +85,20 @@ class DevicePanel(QGroupBox):
         self.picker.addItem("Sliders / mouse")
         for kind in self.kinds:
             self.picker.addItem(kind.label)
+        self.picker.setToolTip("What drives the character: the sliders and mouse, or a hand device")
         self.option = QLineEdit()
+        self.option.setToolTip("The device's address, camera or recording (its kind says which)")
         self.browse = QToolButton(text="…")
+        self.browse.setToolTip("Choose a recording file to replay")
         self.connect_button = QPushButton("Connect")
+        self.connect_button.setToolTip("Start or stop the chosen device")
         self.status = TextLine()  # state and tracked hands, coloured by the state
         self.counts = TextLine()  # frames, malformed, dropped
         self.message = QLabel()  # why a device could not be made (rare: a QLabel may re-layout)
         self.message.setWordWrap(True)
         self.message.setVisible(False)
         self.calibrate = QPushButton("Calibrate…")
+        self.calibrate.setToolTip("Measure your hands' neutral position, reach and finger bends with the device")
         layout = QGridLayout(self)
         layout.setContentsMargins(6, 4, 6, 4)
         layout.addWidget(self.picker, 0, 0, 1, 2)

@@ -24,6 +24,7 @@ class ExportDialog(QDialog):
         self.setWindowTitle(f"Export {name}")
         self.setMinimumWidth(560)
         self.file = QLineEdit(str(Path.home() / Path(name).name))
+        self.file.setToolTip("The BVH file to write")
         self.rate = QDoubleSpinBox()
         self.rate.setRange(1.0, 1000.0)
         self.rate.setDecimals(2)
@@ -77,6 +78,7 @@ class ExportDialog(QDialog):
 def _with_browse(line: QLineEdit, browse) -> QWidget:
     """A file name's line edit with its Browse… button, as one form field."""
     button = QPushButton("Browse…")
+    button.setToolTip("Choose the file in a dialog")
     button.clicked.connect(browse)
     row = QHBoxLayout()
     row.setContentsMargins(0, 0, 0, 0)

@@ -56,6 +56,7 @@ class ImportDialog(QDialog):
         self.setWindowTitle("Import motions")
         self.resize(900, 560)
         self.files = QListWidget()
+        self.files.setToolTip("The files to import; select one to see how its joints map onto the character")
         self.summary = QLabel()
         self.summary.setWordWrap(True)
         self.summary.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
@@ -64,6 +65,8 @@ class ImportDialog(QDialog):
         self.table.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeMode.Stretch)
         self.table.horizontalHeader().setSectionResizeMode(0, QHeaderView.ResizeMode.ResizeToContents)
         self.table.verticalHeader().setVisible(False)
+        self.table.setToolTip("Each joint role: the file's joint that plays it and the character's; fix a "
+                              "wrong one in its menu")
         self.left_out = QLabel()
         self.left_out.setWordWrap(True)
         detail = QWidget()

@@ -7,11 +7,12 @@ from datetime import datetime
 from pathlib import Path
 
 from PySide6.QtCore import QSettings, QStandardPaths, Qt
-from PySide6.QtGui import QAction, QCloseEvent, QDragEnterEvent, QDropEvent, QKeySequence
+from PySide6.QtGui import QAction, QCloseEvent, QDragEnterEvent, QDropEvent, QIcon, QKeySequence
 from PySide6.QtWidgets import (
     QDockWidget, QFileDialog, QLabel, QMainWindow, QMessageBox, QProgressBar, QTabWidget, QWidget,
 )
 
+from studio.bundled import resource
 from studio.project import ProjectError
 from studio.project.autosave import discard_autosave, load_autosave, newer_autosave
 from studio.project.demo_copy import COPY_NAME, is_bundled_demo, user_copy
@@ -21,6 +22,7 @@ from .action_models_tab import ActionModelsTab
 from .autosaver import Autosaver
 from .context import ProjectContext
 from .editor_tab import EditorTab
+from .help import HelpMenu
 from .importer import BVH_FILTER, import_files
 from .motion_panel import MotionPanel
 from .performance_tab import PerformanceTab
@@ -30,6 +32,8 @@ from .selection_editor import SelectionEditor
 from .view_actions import add_view_actions
 
 COPY_KEY = "import/copy_into_project"
+ICON = "studio.svg"
+"""The window icon, in resources/."""
 
 
 def user_data_folder() -> Path:
@@ -90,6 +94,7 @@ class MainWindow(QMainWindow):
         self.autosaver.failed.connect(self.status)
         self.motion_panel.import_requested.connect(self.import_action.trigger)
         self.setWindowTitle("studio")
+        self.setWindowIcon(QIcon(str(resource(ICON))))
         self.resize(1280, 800)
         if self.settings.contains("window/geometry"):
             self.restoreGeometry(self.settings.value("window/geometry"))
@@ -147,6 +152,7 @@ class MainWindow(QMainWindow):
         self.view_menu = self.menuBar().addMenu("&View")
         self.frame_action, self.sticks_action = add_view_actions(self)
         self.view_menu.addAction(self.motion_dock.toggleViewAction())
+        self.help = HelpMenu(self)
         self._enable_project_actions(False)
 
     def _action(self, menu, text, slot, key=None) -> QAction:

@@ -27,10 +27,12 @@ class OrientationBox(QWidget):
         super().__init__(parent)
         self.context = context
         self.auto = QCheckBox("automatic")
+        self.auto.setToolTip("The body orientation from the hips and shoulders at the trim start; off: set it by hand")
         self.angle = QSpinBox(minimum=-180, maximum=180, suffix="°", wrapping=True)
         self.angle.setToolTip("Facing yaw: 0° = +Z, positive toward +X")
         self.dial = QDial(minimum=-180, maximum=180, wrapping=True, notchesVisible=True)
         self.dial.setFixedSize(64, 64)
+        self.dial.setToolTip("Drag to turn the facing arrow; released, it is one undo step")
         row = QHBoxLayout(self)
         row.setContentsMargins(0, 0, 0, 0)
         for widget in (self.auto, self.angle, self.dial):

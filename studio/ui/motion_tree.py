@@ -67,6 +67,8 @@ class MotionTree(QTreeWidget):
                              | QAbstractItemView.EditTrigger.DoubleClicked)
         self.setItemDelegateForColumn(0, _NameDelegate(self))
         self.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
+        self.setToolTip("The motions by the model using them: select several with Ctrl or Shift, drag them "
+                        "onto a group to add them there, right-click for more")
         header = self.header()
         header.setStretchLastSection(False)
         header.setSectionResizeMode(0, QHeaderView.ResizeMode.Stretch)  # long ids elide, frames and key stay

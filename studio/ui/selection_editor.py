@@ -113,6 +113,9 @@ class SelectionEditor(QWidget):
 
         self.plot = pg.PlotWidget(background=(30, 32, 38))
         self.plot.setMenuEnabled(False)
+        self.plot.setToolTip("Each action model's place s_k and radius r_k (Eq. 9): drag a model to move it, "
+                             "click it, then drag its square to set the radius" if editable else
+                             "Click to move the selection point s; double-click (or Space) plays the action")
         self.plot.setMouseEnabled(False, False)
         self.plot.hideButtons()
         self.plot.setAspectLocked(True)

@@ -34,6 +34,7 @@ class SliderPanel(QGroupBox):
         self.t.valueChanged.connect(lambda value: self.t_changed.emit(value / STEPS))
         self.t_label = QLabel("t push")
         self.execute = QPushButton("Execute (Space / double-click)")
+        self.execute.setToolTip("Play the selected action through from its start")
         self.execute.clicked.connect(self.execute_requested)
 
     def set_models(self, theta_names: list[str], phi_count: int) -> None:
@@ -77,6 +78,7 @@ class SliderPanel(QGroupBox):
         slider.setRange(-STEPS, STEPS)
         slider.setFocusPolicy(Qt.FocusPolicy.ClickFocus)
         slider.valueChanged.connect(lambda value: signal.emit(index, value / STEPS))
+        slider.setToolTip(f"{name}: a component weight in [-1, 1] (0: the average)")
         self.grid.addWidget(QLabel(name), row, 0)
         self.grid.addWidget(slider, row, 1)
         return slider

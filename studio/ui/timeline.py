@@ -38,6 +38,8 @@ class TimelineView(QWidget):
         self.plot.setLabel("left", "body speed", units="m/s")
         self.plot.showGrid(x=True, y=False, alpha=0.25)
         self.plot.setMenuEnabled(False)
+        self.plot.setToolTip("Click or drag to move the playhead; drag the red key-pose line, the blue trim "
+                             "edges or the whole range; the wheel zooms in time")
         self.curve = self.plot.plot(pen=pg.mkPen((170, 180, 200), width=1.5))
         self.trim = pg.LinearRegionItem(brush=TRIM_BRUSH, pen=TRIM_PEN)
         self.trim.setZValue(-10)
@@ -54,6 +56,7 @@ class TimelineView(QWidget):
         self.play_button.setToolTip("Play / pause the trim range")
         self.frame_box = QSpinBox()
         self.frame_box.setPrefix("frame ")
+        self.frame_box.setToolTip("The playhead's frame")
         self.time_label = QLabel()
         self.key_button = QPushButton("Key pose here")
         self.key_button.setToolTip("Set the primary key pose to the playhead's frame")

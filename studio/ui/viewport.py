@@ -199,6 +199,7 @@ class SkeletonView(SceneMixin, QOpenGLWindow):
         self.widget.setObjectName(CONTAINER_NAME)
         self.widget.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
         self.widget.setMinimumSize(160, 120)
+        self.widget.setToolTip("Left-drag orbits, the wheel zooms")
         self._furnish()
         self._framed: tuple[Figure, int] | None = None
         self.frame_marker = gl.GLLinePlotItem(mode="lines", color=(1.0, 0.75, 0.2, 1.0), width=3.0)
