@@ -123,3 +123,14 @@ def test_a_project_of_three_skeletons_builds(xia_project, data_dir):
     np.testing.assert_allclose(clip_motion(xia_project, "AV_8Walk_Meredith_HVHA_Rep1", character).euler,
                                expected.euler, atol=1e-9)
     assert xia_project.pose_model.examples[3] == PoseExample("AV_8Walk_Meredith_HVHA_Rep1", 300)
+
+
+def test_marks_are_proposed_on_a_mapped_file(xia_project, data_dir):
+    """The mark proposer reads a file of another skeleton through the same mapping (it indexes the
+    character's joints)."""
+    from studio.project.proposing import propose_file
+
+    proposal = propose_file(data_dir / OTHERS / "AV_8Walk_Meredith_HVHA_Rep1.bvh", project_character(xia_project))
+    assert proposal.examples
+    with pytest.raises(ValueError, match="its body differs from the character's: the spine"):
+        propose_file(data_dir / OTHERS / "Boxing_Toes.bvh", project_character(xia_project))

@@ -16,6 +16,7 @@ from studio.motion import bvh
 
 from . import commands
 from .commands import Command, Macro
+from .fitting import on_character
 from .importing import unique_id
 from .parts import ActionModelSpec, MotionClip
 from .project import Project
@@ -24,12 +25,14 @@ from .references import uses_of
 DEFAULT_NO_RETURN = ActionModelSpec.__dataclass_fields__["no_return"].default
 
 
-def propose_file(path, character: Character) -> MotionProposal:
-    """Read a motion file and propose its marks for `character`; raises BVHError, OSError."""
+def propose_file(path, character: Character, joint_roles: Mapping[str, str] | None = None) -> MotionProposal:
+    """Read a motion file and propose its marks for `character` (a file of another skeleton mapped
+    onto it by its joint roles, `joint_roles` overriding them); raises BVHError, OSError, ValueError
+    for a file that does not fit the character."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", bvh.BVHWarning)
         motion = bvh.load(path)
-    return propose(character, motion)
+    return propose(character, on_character(character, motion, dict(joint_roles or {})))
 
 
 def matching_example(proposal: MotionProposal, clip: MotionClip) -> ExampleProposal | None:
