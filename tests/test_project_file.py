@@ -108,7 +108,10 @@ BAD_FIELDS = [
     ("action_models[0].assignment.right_x", 0, "unknown key, expected one of left_index, left_middle, left_ring"),
     ("action_models[2].moves_body", "yes", 'expected true or false, found "yes"'),
     ("action_models[2].name", DELETE, "missing (required)"),
-    ("character.scale", -1, 'expected one of "auto", "m", "cm", "mm", "inch", "cmu" or a number > 0, found -1'),
+    ("character.scale", -1, 'expected one of "auto", "m", "cm", "mm", "inch", "cmu" or a number in [1e-06, 1e+06], '
+     "found -1"),
+    ("character.scale", 1e-320, 'expected one of "auto", "m", "cm", "mm", "inch", "cmu" or a number in [1e-06, '
+     "1e+06], found 1e-320"),  # the feature space divided by zero
     ("character.joint_roles.spine", "Spine", "unknown key, expected one of pelvis, neck, head, clavicle_l, "
      "clavicle_r, upper_arm_l, upper_arm_r, forearm_l, forearm_r, hand_l, hand_r, hip_l, hip_r, knee_l, "
      "knee_r, ankle_l, ankle_r, toes_l, toes_r"),

@@ -8,7 +8,10 @@ import time
 import numpy as np
 import pytest
 
+from studio.model.pca import ModelError
+from studio.motion.bvh import BVHError
 from studio.project import ProjectError, load_project, save_project
+from studio.project.references import missing_motions
 from studio.project.atomic import STALE_SECONDS, atomic_write, remove_stale_temporaries
 from studio.project.autosave import load_autosave
 from studio.project.values import MAX_DEPTH
@@ -139,6 +142,36 @@ def test_an_integer_too_large_for_a_float_is_refused_in_an_edit(tmp_path):
         project.set_setting("filter_window_ms", 10**400)
     with pytest.raises(ProjectError, match=r"action_models\[1\]\.radius: expected \"auto\" or a number > 0"):
         project.set_selection_radius("kick", -(10**400))
+
+
+def test_paths_too_long_for_the_file_system_are_refused_or_missing(tmp_path):
+    """Found by scripts/fuzz.py: a name or a path too long for the system raised OSError
+    (ENAMETOOLONG) out of is_file() in the build."""
+    data = _v1_data(tmp_path)
+    data["motions"][0]["path"] = "x" * 256 + ".bvh"
+    error = _refused(tmp_path, data)
+    assert (error.field, error.reason.split(",")[0]) == ("motions[0].path", "expected a path relative to the project folder")
+    data["motions"][0]["path"] = "a/" * 3000 + "take.bvh"  # every name short, the whole past PATH_MAX
+    _write(tmp_path, data)
+    project = load_project(tmp_path)
+    assert missing_motions(project) == ["jab_1"]
+    with pytest.raises((ModelError, BVHError, ProjectError)):
+        project.build()
+
+
+@pytest.mark.parametrize("calibration, reason", [
+    ({"left": []}, "not a calibration: calibration of the left hand must be an object"),
+    ({"right": {"palm_range": [1e-320, 1, 1]}}, "not a calibration: calibration palm_range must be at least 0.001"),
+    ({"left": {"palm_neutral": [1e308, 0, 0]}}, "not a calibration: calibration palm_neutral must be 3 finite numbers"
+                                                " within ±1e+06"),
+    ({"left": {"finger_bent_deg": "abc"}}, "not a calibration: could not convert string to float: 'abc'"),
+])
+def test_a_calibration_the_build_cannot_use_is_refused_at_load(tmp_path, calibration, reason):
+    """Found by scripts/fuzz.py: {"left": []} loaded, then the build raised ValueError."""
+    data = _v1_data(tmp_path)
+    data["performance"]["calibration"] = calibration
+    error = _refused(tmp_path, data)
+    assert (error.field, error.reason) == ("performance.calibration", reason)
 
 
 def test_the_autosave_is_read_as_carefully(tmp_path):

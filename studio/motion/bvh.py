@@ -167,7 +167,7 @@ def _read_hierarchy(header: _Header) -> Skeleton:
                 raise header.error(f"CHANNELS declares {count} channels but lists {len(joint_channels)}")
             unknown = [ch for ch in joint_channels if ch not in KNOWN_CHANNELS]
             if unknown:
-                raise header.error(f"unknown channel {unknown[0]!r}, expected one of {', '.join(KNOWN_CHANNELS)}")
+                raise header.error(f"unknown channel {_short(unknown[0])}, expected one of {', '.join(KNOWN_CHANNELS)}")
             if len(set(joint_channels)) != count:
                 raise header.error(f"repeated channel in {' '.join(joint_channels)}")
             channels.append(joint_channels)
@@ -184,7 +184,7 @@ def _read_hierarchy(header: _Header) -> Skeleton:
             stack.pop()
         elif token == "MOTION" and names:
             if stack:
-                raise header.error(f"missing '}}' to close joint {names[stack[-1]]!r} before MOTION")
+                raise header.error(f"missing '}}' to close joint {_short(names[stack[-1]])} before MOTION")
             break
         else:
             raise header.error(f"expected {expected}, found {_short(token)}")

@@ -27,7 +27,7 @@ from studio.runtime.pipeline import InputSettings
 
 from .controls_file import read_anchors
 from .fitting import on_character
-from .references import check_trim, missing_motions
+from .references import check_trim, is_file, missing_motions
 
 POSE_ANCHOR = "pose model"
 """The pose model's key among the anchors (the action models go by their names)."""
@@ -162,7 +162,7 @@ def project_character(project) -> Character | None:
     if spec.skeleton is not None:
         motion = _load_file(project.path(spec.skeleton))
     elif project.motions:
-        present = [clip.id for clip in project.motions if project.motion_path(clip.id).is_file()]
+        present = [clip.id for clip in project.motions if is_file(project.motion_path(clip.id))]
         motion = _Motions(project).file((present or [project.motions[0].id])[0])
     else:
         return None

@@ -110,8 +110,8 @@ class PerformanceSettings:
     """Seconds of blending from pose control into an action."""
     transition_out: float = checked(values.number(0), default=0.2)
     selection_basis: str = checked(values.choice(*SELECTION_BASES), default="gaussian")
-    calibration: dict[str, Any] = checked(values.json_object, default_factory=dict)
-    """Open record of the calibration step (any JSON object)."""
+    calibration: dict[str, Any] = checked(values.calibration, default_factory=dict)
+    """Record of the calibration step: what `Calibration.to_dict` writes (a part left out takes its default)."""
     takes: list[dict[str, Any]] = checked(values.list_of(values.take), default_factory=list)
     """Recorded takes: {"file", "created", "notes", ...}."""
 

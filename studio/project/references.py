@@ -62,10 +62,19 @@ def resolve(folder: Path, relative: str) -> Path:
     return Path(os.path.normpath(folder / relative))
 
 
+def is_file(path: Path) -> bool:
+    """`Path.is_file`, but False too where the system cannot look the path up at all (one longer
+    than PATH_MAX raises ENAMETOOLONG)."""
+    try:
+        return path.is_file()
+    except OSError:
+        return False
+
+
 def missing_motions(project: Project) -> list[str]:
     """Ids of the motions whose file is not found from the project's folder (the project opens and
     the models that need them are not built; `relocate.locate` points them at their new place)."""
-    return [clip.id for clip in project.motions if not project.path(clip.path).is_file()]
+    return [clip.id for clip in project.motions if not is_file(project.path(clip.path))]
 
 
 def check_files(project: Project, folder: Path) -> None:

@@ -7,7 +7,7 @@ from . import commands
 from .commands import Command, Macro
 from .importing import relative_path
 from .project import Project
-from .references import missing_motions
+from .references import is_file, missing_motions
 
 
 def locate(project: Project, motion_id: str, file: str | Path) -> Command:
@@ -18,10 +18,10 @@ def locate(project: Project, motion_id: str, file: str | Path) -> Command:
     paths = {motion_id: file}
     for other in missing_motions(project):
         candidate = file.parent / Path(project.motion(other).path).name
-        if other != motion_id and candidate.is_file():
+        if other != motion_id and is_file(candidate):
             paths[other] = candidate
     steps = [commands.set_motion_path(project, i, relative_path(project.folder, f)) for i, f in paths.items()]
     skeleton = project.character.skeleton
-    if skeleton is not None and not project.path(skeleton).is_file() and (file.parent / Path(skeleton).name).is_file():
+    if skeleton is not None and not is_file(project.path(skeleton)) and is_file(file.parent / Path(skeleton).name):
         steps.append(commands.set_skeleton(project, relative_path(project.folder, file.parent / Path(skeleton).name)))
     return steps[0] if len(steps) == 1 else Macro(f"Locate {len(steps)} files", steps)

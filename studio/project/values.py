@@ -17,6 +17,7 @@ from typing import Any, NoReturn
 from studio.model.selection import BASES
 from studio.motion.roles import ROLES
 from studio.motion.units import KNOWN_UNITS
+from studio.runtime.calibration import Calibration
 
 from .errors import ProjectError
 
@@ -200,7 +201,8 @@ def _flag(value):
 
 
 def _relative_path(value):
-    if not _text(value).strip():
+    if not _text(value).strip() or any(len(part.encode()) > 255 for part in PurePosixPath(value).parts):
+        # 255 bytes: the longest file name a file system takes (longer ones raise ENAMETOOLONG)
         raise ValueError
     if PurePosixPath(value).is_absolute() or PureWindowsPath(value).is_absolute() or PureWindowsPath(value).drive:
         raise ValueError
@@ -238,7 +240,7 @@ iso_time = Scalar("an ISO 8601 date and time", _iso_time)
 frame = integer(0)
 trim = Scalar("[start, stop) frames with 0 <= start < stop", _trim)
 position = Scalar("[x, y] with x and y in [-1, 1]", _position)
-scale = any_of(choice("auto", *KNOWN_UNITS), number(0, low_open=True))
+scale = any_of(choice("auto", *KNOWN_UNITS), number(1e-6, 1e6))  # metres per unit: from micrometres to 1000 km
 orientation = any_of(choice("auto"), number(-180, 180))
 radius = any_of(choice("auto"), number(0, low_open=True))
 
@@ -296,6 +298,17 @@ def json_object(value: Any, at: str) -> dict[str, Any]:
     """A JSON object of any JSON values, nested at most MAX_DEPTH levels."""
     check_nesting(value, at)
     return mapping(json_value)(value, at)
+
+
+def calibration(value: Any, at: str) -> dict[str, Any]:
+    """The calibration record: a JSON object `Calibration.from_dict` reads (a part it lacks takes
+    the default), so a bad one is refused at its field when read, not when the models are built."""
+    record = json_object(value, at)
+    try:
+        Calibration.from_dict(record)
+    except (TypeError, ValueError, OverflowError) as error:
+        raise ProjectError(f"not a calibration: {error}", field=at) from None
+    return record
 joint_roles = mapping(name, ROLES)
 
 

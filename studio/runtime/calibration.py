@@ -16,12 +16,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from studio.runtime.hands import SIDES, HandState, finger_flexion
+from studio.runtime.hands import MAX_VALUE, SIDES, HandState, finger_flexion
 
 _DEFAULT_NEUTRAL_DEG = (15.0, 35.0, 35.0, 35.0, 35.0)
 _DEFAULT_BENT_DEG = (50.0, 150.0, 150.0, 150.0, 150.0)
 _DEFAULT_EXTENDED_DEG = (0.0, 5.0, 5.0, 5.0, 5.0)
 _DEFAULT_RANGE_MM = (80.0, 70.0, 70.0)
+_SMALLEST = 1e-3  # of a palm range (device units) and of a gap between finger angles (degrees)
 _FIELDS = {
     "palm_neutral": 3,
     "palm_range": 3,
@@ -46,17 +47,17 @@ class HandCalibration:
     def __post_init__(self) -> None:
         for name, size in _FIELDS.items():
             array = np.array(getattr(self, name), dtype=float)
-            if array.shape != (size,) or not np.isfinite(array).all():
-                raise ValueError(f"calibration {name} must be {size} finite numbers")
+            if array.shape != (size,) or not (np.abs(array) <= MAX_VALUE).all():
+                raise ValueError(f"calibration {name} must be {size} finite numbers within ±{MAX_VALUE:g}")
             array.flags.writeable = False
             object.__setattr__(self, name, array)
-        if (self.palm_range <= 0).any():
-            raise ValueError("calibration palm_range must be positive")
+        if (self.palm_range < _SMALLEST).any():
+            raise ValueError(f"calibration palm_range must be at least {_SMALLEST:g}")
         if not (
-            (self.finger_extended_deg < self.finger_neutral_deg).all()
-            and (self.finger_neutral_deg < self.finger_bent_deg).all()
+            (self.finger_neutral_deg - self.finger_extended_deg >= _SMALLEST).all()
+            and (self.finger_bent_deg - self.finger_neutral_deg >= _SMALLEST).all()
         ):
-            raise ValueError("calibration needs finger extended < neutral < bent angles")
+            raise ValueError(f"calibration needs finger extended < neutral < bent angles, at least {_SMALLEST:g}° apart")
 
     @classmethod
     def default(cls, side: str) -> HandCalibration:
