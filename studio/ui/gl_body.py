@@ -56,8 +56,11 @@ void main() {
     vec3 fill = normalize(vec3(0.7, 0.05, 0.7));
     float diffuse = 0.62 * max(dot(n, key), 0.0) + 0.2 * max(dot(n, fill), 0.0);
     vec3 ambient = mix(vec3(0.26, 0.25, 0.24), vec3(0.42, 0.44, 0.49), 0.5 + 0.5 * v_up);
-    float spec = 0.22 * pow(max(dot(n, normalize(key + vec3(0.0, 0.0, 1.0))), 0.0), 40.0);
-    float rim = 0.16 * pow(1.0 - max(n.z, 0.0), 2.5);
+    float h = max(dot(n, normalize(key + vec3(0.0, 0.0, 1.0))), 0.0);
+    h *= h; h *= h; h *= h; h *= h; h *= h;  // h^32 by squaring: pow() is dear in a software renderer
+    float spec = 0.22 * h;
+    float edge = 1.0 - max(n.z, 0.0);
+    float rim = 0.16 * edge * edge * edge;
     frag = vec4(v_color.rgb * (ambient + diffuse) + spec + rim * vec3(0.6, 0.7, 0.9), v_color.a * u_alpha);
 }
 """
@@ -157,9 +160,9 @@ def capsule_mesh(rings: int, segments: int) -> tuple[np.ndarray, np.ndarray]:
     return vertices.astype(np.float32), faces.astype(np.uint32)
 
 
-DETAIL = {"fine": (4, 12), "coarse": (2, 8)}
+DETAIL = {"fine": (3, 10), "coarse": (2, 8)}
 """Capsule meshes (rings per half, segments around): live views, and the small thumbnails (a
-software renderer pays per triangle: 192 against 64)."""
+software renderer pays per triangle: 120 against 64)."""
 QUAD = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], dtype=np.float32)  # counter-clockwise from above
 
 

@@ -121,8 +121,8 @@ class Figure:
         contacts = self.shape.points(points)[self.shape.contacts]
         height = np.maximum(contacts[:, 2], 0.0)
         near = 1 - np.minimum(height / 0.35, 1.0)
-        blobs = np.column_stack([contacts[:, :2], 0.08 + 0.3 * height, 0.45 * near ** 2 * self.item.alpha])
-        body = [*contacts[:, :2].mean(axis=0), 0.4, 0.2 * near.max() * self.item.alpha]
+        blobs = np.column_stack([contacts[:, :2], 0.08 + 0.3 * height, 0.55 * near ** 2 * self.item.alpha])
+        body = [*contacts[:, :2].mean(axis=0), 0.35, 0.3 * near.max() * self.item.alpha]
         return np.vstack([blobs[near > 0], body])
 
     @property
