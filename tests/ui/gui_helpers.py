@@ -98,3 +98,11 @@ def choose(qtbot, menu, *path: str) -> None:
         if action.menu() is not None:
             qtbot.waitUntil(lambda a=action: a.menu().isVisible(), timeout=2000)
             menu = action.menu()
+
+
+def window_key(widget, key, modifiers=Qt.KeyboardModifier.NoModifier) -> None:
+    """A key press delivered through ``widget``'s window, as the windowing system delivers it: to
+    the focused widget, and shortcuts (Ctrl+S) work even before any widget has the focus."""
+    from PySide6.QtTest import QTest
+
+    QTest.keyClick(widget.window().windowHandle(), key, modifiers)
