@@ -37,10 +37,12 @@ def build(project: Path, as_json: bool = False) -> int:
     for name, model in models:
         print(f"\n{name}: {model['examples']} examples, round trip max {model['round_trip_max_mm']:.4f} mm"
               + (f", {model['dropped']} component(s) without variance dropped" if model["dropped"] else ""))
-        print(f"  {'pc':>3} {'var %':>7} {'hand DOF':<13} {'w_min':>8} {'w_max':>8} {'|dC| m':>7}")
+        if "fingers" in model:
+            print(f"  {model['fingers']}")
+        print(f"  {'pc':>3} {'var %':>7} {'hand DOF':<13} {'w_min':>8} {'w_max':>8} {'|dC| m':>7} {'joint m':>7}")
         for c in model["components"]:
             print(f"  {c['component']:>3} {100 * c['explained_variance']:>7.2f} {c['hand_dof'] or '-':<13} "
-                  f"{c['w_min']:>8.3f} {c['w_max']:>8.3f} {c['com_shift_m']:>7.3f}")
+                  f"{c['w_min']:>8.3f} {c['w_max']:>8.3f} {c['com_shift_m']:>7.3f} {c['max_joint_shift_m']:>7.3f}")
     for name, why in report["skipped"].items():
         print(f"studio build: {name}: {why}", file=sys.stderr)
     return 1 if report["skipped"] else 0

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .assignment import ACTION_DOFS, Assignment, assign, com_shifts
+from .assignment import ACTION_DOFS, VISIBLE_M, Assignment, assign, com_shifts, largest_joint_shifts
 from .continuity import Anchor, continue_from
 from .features import FeatureSpace, Pose
 from .pca import PCA, ModelError, fit_pca
@@ -76,6 +76,40 @@ class ActionModel:
         return self.pca.k
 
     @property
+    def idle_dofs(self) -> tuple[str, ...]:
+        """The left fingers that drive no component: they do nothing (METHOD §6)."""
+        return tuple(d for d in ACTION_DOFS if d not in self.assignment.component)
+
+    def fingers_statement(self) -> str:
+        """'3 examples span 2 components (of the 3 asked for): ' and the fingers_effect()."""
+        k = self.n_phi
+        text = f"{len(self.examples)} examples span {k} component{'s' if k != 1 else ''}"
+        if self.pca.dropped:
+            text += f" (of the {k + self.pca.dropped} asked for)"
+        return f"{text}: {self.fingers_effect()}"
+
+    def fingers_effect(self) -> str:
+        """Which left fingers do nothing ('the left ring finger does nothing', else 'each finger
+        shapes the key pose'), then those that move no joint of the key pose VISIBLE_M or more
+        ('; the ring moves it 4.3 cm at most')."""
+        idle = self.idle_dofs
+        if not idle:
+            text = "each finger shapes the key pose"
+        else:
+            text = f"the left {_listed(tuple(d.split('_')[1] for d in idle))} finger" \
+                   f"{'s do' if len(idle) > 1 else ' does'} nothing"
+        shifts = dict(zip(map(self.assignment.dof_of, range(self.n_phi)), self.joint_shifts()))
+        faint = [(d.split("_")[1], f"{100 * shifts[d]:.1f}") for d in ACTION_DOFS if shifts.get(d, VISIBLE_M) < VISIBLE_M]
+        if not faint:
+            return text
+        fingers, cms = zip(*faint)
+        return text + f"; the {_listed(fingers)} move{'s' if len(faint) == 1 else ''} it {_listed(cms)} cm at most"
+
+    def joint_shifts(self) -> np.ndarray:
+        """(n',) how far the key pose's farthest-moving joint goes between φ_j = -1 and +1 (m)."""
+        return largest_joint_shifts(self.n_phi, lambda phi: self.key_pose(phi).global_positions)
+
+    @property
     def example_weights(self) -> np.ndarray:
         """(m, n') each example's key-pose PC weights w_i."""
         keys = np.stack([e.features[e.key] for e in self.examples])
@@ -115,6 +149,11 @@ class ActionModel:
         start = sum(x_i * e.start for x_i, e in zip(x, self.examples))
         end = sum(x_i * e.end for x_i, e in zip(x, self.examples))
         return start, end, float(np.dot(x, [e.turn for e in self.examples]))
+
+
+def _listed(words: tuple[str, ...]) -> str:
+    """'a', 'a and b', 'a, b and c'."""
+    return " and ".join([", ".join(words[:-1]), words[-1]]) if len(words) > 1 else words[0]
 
 
 def build_action_model(

@@ -12,6 +12,8 @@ POSE_AXES = ("right_x", "right_y", "right_z")
 POSE_FINGERS = ("right_index", "right_middle", "right_ring")
 POSE_DOFS = POSE_AXES + POSE_FINGERS
 ACTION_DOFS = ("left_index", "left_middle", "left_ring")
+VISIBLE_M = 0.05
+"""A component whose -1 and +1 poses differ by less at every joint (m) barely shows."""
 
 
 def com_shifts(pca: PCA, centre_of_mass: Callable[[np.ndarray], np.ndarray]) -> np.ndarray:
@@ -23,6 +25,13 @@ def com_shifts(pca: PCA, centre_of_mass: Callable[[np.ndarray], np.ndarray]) -> 
     plus = centre_of_mass(pca.synthesize(pca.weights(eye)))
     minus = centre_of_mass(pca.synthesize(pca.weights(-eye)))
     return plus - minus
+
+
+def largest_joint_shifts(k: int, positions: Callable[[np.ndarray], np.ndarray]) -> np.ndarray:
+    """(k,) per component j the largest distance a joint moves between the poses with its control
+    at -1 and at +1 (the others 0): how visible the DOF that drives it is. `positions` maps the
+    controls (k,) (θ, or φ of a key pose; Eq. 3 scaling) to joint positions (J, 3)."""
+    return np.array([np.linalg.norm(positions(e) - positions(-e), axis=-1).max() for e in np.eye(k)])
 
 
 @dataclass(frozen=True)

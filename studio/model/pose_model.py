@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .assignment import POSE_AXES, POSE_FINGERS, Assignment, assign, com_shifts
+from .assignment import POSE_AXES, POSE_FINGERS, Assignment, assign, com_shifts, largest_joint_shifts
 from .continuity import Anchor, continue_from
 from .features import FeatureSpace, Pose
 from .mass import centre_of_mass
@@ -37,6 +37,10 @@ class PoseModel:
     def synthesize(self, theta: np.ndarray, position=(0.0, 0.0, 0.0), yaw: float = 0.0) -> Pose:
         """The pose for θ (k,), placed at `position` (metres) facing `yaw` (radians)."""
         return self.features.decode(self.feature(theta), position, yaw)
+
+    def joint_shifts(self) -> np.ndarray:
+        """(k,) how far the pose's farthest-moving joint goes between θ_j = -1 and +1 (m)."""
+        return largest_joint_shifts(self.k, lambda theta: self.synthesize(theta).global_positions)
 
 
 def com_of_features(features: FeatureSpace):

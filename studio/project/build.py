@@ -72,9 +72,11 @@ class BuiltProject:
         return HandDriver(controller, self.calibration, self.input_settings)
 
     def report(self) -> dict[str, Any]:
-        """Per model and component: explained variance, hand DOF, w_min, w_max, ΔC (m); round trip (mm);
+        """Per model and component: explained variance, hand DOF, w_min, w_max, ΔC (m), the largest
+        joint shift between its -1 and +1 poses (m); round trip (mm); the action models' idle fingers;
         what was left out (`skipped`)."""
         def components(model):
+            joint_shifts = model.joint_shifts()
             return [{
                 "component": j,
                 "explained_variance": float(model.pca.explained[j]),
@@ -82,6 +84,7 @@ class BuiltProject:
                 "w_min": float(model.pca.w_min[j]),
                 "w_max": float(model.pca.w_max[j]),
                 "com_shift_m": float(np.linalg.norm(model.shifts[j])),
+                "max_joint_shift_m": float(joint_shifts[j]),
             } for j in range(model.pca.k)]
 
         return {
@@ -93,6 +96,7 @@ class BuiltProject:
             "action_models": [{
                 "name": a.name, "examples": len(a.examples), "t_key": a.t_key, "no_return": a.no_return,
                 "moves_body": a.moves_body, "components": components(a), "dropped": a.pca.dropped,
+                "idle_dofs": list(a.idle_dofs), "fingers": a.fingers_statement(),
                 "round_trip_max_mm": self.round_trip_mm[a.name],
             } for a in self.actions],
             "skipped": dict(self.skipped),

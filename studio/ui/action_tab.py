@@ -28,20 +28,6 @@ SAMPLES = 241  # points per curve over normalised time
 ROW_HEIGHT = 0.7  # of each example's row (1.0) taken by its curve
 
 
-def idle_fingers_statement(model: ActionModel, dofs=ACTION_DOFS) -> str:
-    """'3 examples span 2 components: the left ring finger does nothing' (METHOD §6)."""
-    m, k = len(model.examples), model.n_phi
-    text = f"{m} examples span {k} component{'s' if k != 1 else ''}"
-    if model.pca.dropped:
-        text += f" (of the {k + model.pca.dropped} asked for)"
-    idle = [d for d in dofs if d not in model.assignment.component]
-    if not idle:
-        return text + ": each finger shapes the key pose"
-    side = idle[0].split("_")[0]
-    fingers = " and ".join(d.split("_")[1] for d in idle)
-    return text + f": the {side} {fingers} finger{'s do' if len(idle) > 1 else ' does'} nothing"
-
-
 def fastest_joint_speed(model: ActionModel, example, t: np.ndarray) -> np.ndarray:
     """Speed (m/s) of the example's fastest joint at normalised times t (N,), through the model's time warp."""
     positions = model.features.decode(example.features).global_positions  # (T, J, 3)
@@ -225,7 +211,7 @@ class ActionModelTab(QWidget):
         self.title.setText(f"<b>{model.name}</b> — {len(model.examples)} examples, "
                            f"key pose at t = {model.t_key:.2f}, "
                            f"round trip ≤ {self.context.built.round_trip_mm[model.name]:.1f} mm")
-        self.statement.setText(idle_fingers_statement(model))
+        self.statement.setText(model.fingers_statement())
         with QSignalBlocker(self.components_spin):
             self.components_spin.setValue(spec.components)
         with QSignalBlocker(self.moves_body):

@@ -73,15 +73,16 @@ class ValueBars(QWidget):
 
 
 class TextLine(QWidget):
-    """One line of text painted by itself: a new text repaints the line and never asks for a new
-    layout (a QLabel's would, and the extra layout pass costs a second window composition)."""
+    """One line of text (or `lines`, word-wrapped) painted by itself: a new text repaints the line
+    and never asks for a new layout (a QLabel's would, and the extra layout pass costs a second
+    window composition)."""
 
-    def __init__(self, text: str = "", parent=None):
+    def __init__(self, text: str = "", parent=None, lines: int = 1):
         super().__init__(parent)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
-        self.setFixedHeight(self.fontMetrics().height() + 2)
+        self.setFixedHeight(lines * self.fontMetrics().lineSpacing() + 2)
         self.setMinimumWidth(60)
-        self.text, self.color = text, None
+        self.text, self.color, self.lines = text, None, lines
 
     def set_text(self, text: str, color: str | None = None) -> None:
         if (text, color) != (self.text, self.color):
@@ -91,12 +92,17 @@ class TextLine(QWidget):
     def paintEvent(self, event) -> None:
         painter = QPainter(self)
         painter.setPen(QColor(self.color) if self.color else self.palette().color(QPalette.ColorRole.WindowText))
+        if self.lines > 1:
+            painter.drawText(self.rect(), Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignTop
+                             | Qt.TextFlag.TextWordWrap, self.text)
+            return
         painter.drawText(self.rect(), Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignVCenter,
                          self.fontMetrics().elidedText(self.text, Qt.TextElideMode.ElideRight, self.width()))
 
 
 class MonitorPanel(QGroupBox):
-    """θ, φ, t and s bars; the action state, the running and selected action; fps and latency."""
+    """θ, φ, t and s bars; the action state, the running and selected action; fps and latency;
+    what the left fingers do to the selected action's key pose."""
 
     def __init__(self, parent=None):
         super().__init__("Monitors", parent)
@@ -106,6 +112,7 @@ class MonitorPanel(QGroupBox):
         self.state = TextLine()
         self.action = TextLine()
         self.rate = TextLine("—")
+        self.fingers = TextLine(lines=2)  # the selected action model's idle or faint fingers
         readouts = QFormLayout()
         readouts.setVerticalSpacing(2)
         readouts.addRow(self.time)
@@ -117,15 +124,19 @@ class MonitorPanel(QGroupBox):
         bars.addWidget(self.theta)
         bars.addWidget(self.phi)
         bars.addStretch(1)
-        layout = QHBoxLayout(self)
+        columns = QHBoxLayout()
+        columns.addLayout(bars, 3)
+        columns.addLayout(readouts, 2)
+        layout = QVBoxLayout(self)
         layout.setContentsMargins(6, 4, 6, 4)
-        layout.addLayout(bars, 3)
-        layout.addLayout(readouts, 2)
+        layout.addLayout(columns)
+        layout.addWidget(self.fingers)
         self._shown_state: tuple | None = None
 
     def set_models(self, theta_names: list[str], phi_names: list[str]) -> None:
         self.theta.set_names(theta_names)
         self.phi.set_names(phi_names)
+        self.fingers.set_text("")
 
     def show_step(self, controls: Controls, out: CharacterPose, n_phi: int) -> None:
         """Show one step's controls and the controller's state."""

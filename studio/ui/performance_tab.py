@@ -142,6 +142,7 @@ class PerformanceTab(QWidget):
             names = [f"φ{j + 1} {model.assignment.dof_of(j) or '—'}" for j in range(n_phi)]
             self.sliders.set_phi_names(names)
             self.monitors.phi.set_names(names + [f"φ{j + 1}" for j in range(len(names), len(self.sliders.phi))])
+            self.monitors.fingers.set_text(f"{model.name}: {model.fingers_effect()}" if model is not None else "")
         self.monitors.show_step(session.controls, out, n_phi)
         meter = self.stage.meter
         if meter.paints and time.monotonic() - meter.paints[-1] > IDLE_S:

@@ -33,8 +33,11 @@ def test_key_pose_preview_at_min_and_max(qtbot, context):
 def test_dropped_component_is_stated(qtbot, context):
     tab = ActionModelTab(context, "jab")
     qtbot.addWidget(tab)
+    jab = context.built.action("jab")
+    middle = jab.joint_shifts()[jab.assignment.component["left_middle"]]
+    assert 0.01 < middle < 0.05  # a faint finger is named with its largest joint shift
     assert tab.statement.text() == ("3 examples span 2 components (of the 3 asked for): "
-                                    "the left ring finger does nothing")
+                                    f"the left ring finger does nothing; the middle moves it {100 * middle:.1f} cm at most")
     assert [combo.currentText() for combo in tab.table.combos] == ["auto: left_index", "auto: left_middle"]
 
 

@@ -102,6 +102,19 @@ def test_a_double_click_in_the_selection_space_executes_the_action(tab, qtbot):
     assert key_shown[-1] and not any(key_shown[:-1])  # the red key pose only while idle
 
 
+def test_the_monitors_say_which_left_finger_does_nothing_for_the_selected_model(tab, qtbot):
+    run = manual_ticks(tab)
+    plot = tab.selection.plot
+    for index, name in enumerate(m.name for m in tab.session.controller.actions):
+        point = tab.session.controller.selection.positions[index]
+        pos = plot.mapFromScene(plot.getPlotItem().vb.mapViewToScene(QPointF(*point)))
+        qtbot.mouseClick(plot.viewport(), Qt.MouseButton.LeftButton, pos=pos)
+        run(4)  # the readouts refresh every few ticks
+        assert tab.session.output.selected == name
+        # three examples span two components: the ring finger drives none (METHOD §6)
+        assert tab.monitors.fingers.text.startswith(f"{name}: the left ring finger does nothing"), tab.monitors.fingers.text
+
+
 def test_a_replayed_recording_drives_the_character_and_the_monitors(tab, qtbot, data_dir):
     first = tab.session.output.global_positions.copy()
     tab.devices.select("Replay a recording", str(data_dir / HANDS / "three-claps.json"))
