@@ -138,6 +138,19 @@ def test_gait_cycles_start_and_end_on_the_planted_base_foot(project, takes):
         assert 80 < abs((turn + 180) % 360 - 180) < 110, (clip_id, turn)
 
 
+def test_the_fifth_gait_takes_are_marked_but_left_out_of_their_models(project, takes):
+    """With 4 examples each key pose is reproduced exactly (README); the 5th is there to try."""
+    used = {i for m in project.action_models for i in m.examples} | {e.motion for e in project.pose_model.examples}
+    spare = sorted(c.id for c in project.motions if c.id not in used)
+    assert spare == ["back_angry", "dash_happy", "run_4"]
+    for clip_id in spare:
+        clip = project.motion(clip_id)
+        motion, p = takes[clip.path]
+        assert clip.base_foot == "left" and clip.trim[0] < clip.key_frame < clip.trim[1] - 1, clip_id
+        for frame in (clip.trim[0], clip.trim[1] - 1):
+            assert on_ground(motion, p, frame, "L"), (clip_id, frame)
+
+
 def test_pose_examples_are_many_varied_and_standing(project, takes):
     examples = project.pose_model.examples
     assert len(examples) >= 12

@@ -289,8 +289,18 @@ def gait(folder: str, label: str, takes, cycles: int = 1, backwards: bool = Fals
     return clips
 
 
+# Fifth takes, marked like the others but kept out of their model: with m <= n' + 1 = 4 examples
+# every key pose is reproduced exactly (METHOD §6), with 5 the blend misses the examples' own key
+# poses by up to 41 cm (step back), 16 cm (dash) and 6 cm (run), and the run's third finger weakens
+# to 5 cm. Of each pair, the model keeps the take that leaves its weakest finger the larger effect
+# (largest joint shift between phi = -1 and +1 at the key: step back 52 against 39 cm, run 9.5
+# against 8.5 cm, dash 24 against 18 cm).
+ALTERNATES = {"back_angry", "run_4", "dash_happy"}
+
+
 def action_models() -> list[tuple[ActionModelSpec, list[Clip]]]:
-    """Each model with its example clips; no_return just after the mean normalised key time."""
+    """Each model with its clips (its examples, then its ALTERNATES); no_return just after the
+    mean normalised key time of its examples."""
     w = "dataset-1_walk"
     table = [
         ("jab", (-0.8, 0.8), False, jabs()[:4]),
@@ -306,25 +316,29 @@ def action_models() -> list[tuple[ActionModelSpec, list[Clip]]]:
             ("walk_normal", f"{w}_normal_001", 1), ("walk_active", f"{w}_active_001", 1),
             ("walk_tired", f"{w}_tired_001", 1), ("walk_masculinity", f"{w}_masculinity_001", 1)])),
         ("turn_left", (-0.5, -0.4), True, gait("turn", "walking turn left", [
-            (f"turn_left_{n}", f"dataset-2_walk-turn-left_normal_00{n}", pick) for n, pick in ((1, 0), (2, 0), (3, 0))],
+            (f"turn_left_{n}", f"dataset-2_walk-turn-left_normal_00{n}", pick) for n, pick in ((1, 0), (2, 0), (3, 0), (4, 0))],
             cycles=2, facing="auto")),
         ("turn_right", (0.5, -0.4), True, gait("turn", "walking turn right", [
-            (f"turn_right_{n}", f"dataset-2_walk-turn-right_normal_00{n}", pick) for n, pick in ((1, 0), (2, 1), (3, 1))],
+            (f"turn_right_{n}", f"dataset-2_walk-turn-right_normal_00{n}", pick) for n, pick in ((1, 0), (2, 1), (3, 1), (4, 1))],
             cycles=2, facing="auto")),
         ("step_back", (-0.3, 0.1), True, gait("step", "step back", [
             ("back_normal", f"{w}-back_normal_001", (0, 31)), ("back_active", f"{w}-back_active_001", 1),
-            ("back_tired", f"{w}-back_tired_001", 1)], backwards=True)),
+            ("back_tired", f"{w}-back_tired_001", 1), ("back_angry", f"{w}-back_angry_001", 1),
+            ("back_childish", f"{w}-back_childish_001", 1)], backwards=True)),
         ("run", (-0.25, -0.8), True, gait("run", "run cycle", [
-            (f"run_{n}", f"dataset-2_run_normal_00{n}", 0) for n in (1, 2, 3)])),
+            (f"run_{n}", f"dataset-2_run_normal_00{n}", 0) for n in (1, 2, 3, 4, 5)])),
         ("dash", (0.25, -0.8), True, gait("dash", "dash cycle", [
             ("dash_normal", "dataset-1_dash_normal_001", (0, 20)), ("dash_active", "dataset-1_dash_active_001", 1),
-            ("dash_tired", "dataset-1_dash_tired_001", 1)])),
+            ("dash_tired", "dataset-1_dash_tired_001", 1), ("dash_angry", "dataset-1_dash_angry_001", 1),
+            ("dash_happy", "dataset-1_dash_happy_001", 1)])),
     ]
     models = []
     for name, position, moves, clips in table:
-        t_key = np.mean([(c.key - c.trim[0]) / (c.trim[1] - 1 - c.trim[0]) for c in clips])
+        examples = [c for c in clips if c.id not in ALTERNATES]
+        clips = examples + [c for c in clips if c.id in ALTERNATES]
+        t_key = np.mean([(c.key - c.trim[0]) / (c.trim[1] - 1 - c.trim[0]) for c in examples])
         no_return = 0.85 if name == "wave" else round(min(t_key + 0.05, 1.0), 2)
-        spec = ActionModelSpec(name=name, examples=tuple(c.id for c in clips), no_return=float(no_return),
+        spec = ActionModelSpec(name=name, examples=tuple(c.id for c in examples), no_return=float(no_return),
                                moves_body=moves, position=position, radius="auto")
         models.append((spec, clips))
     return models
@@ -403,15 +417,21 @@ def build(folder: Path = DEMO) -> tuple[Project, list[Clip]]:
 
 
 def table(project: Project, clips: list[Clip]) -> str:
-    """The marks as Markdown rows: model | clip | take | trim | key | base foot | orientation (deg)."""
+    """The marks as Markdown rows: model | clip | take | trim | key | base foot | orientation (deg);
+    a model's ALTERNATES follow its examples, their clip id in italics."""
     by_id = {c.id: c for c in clips}
+    labels = {}
+    for c in clips:
+        labels.setdefault(c.label, []).append(c.id)
     rows = []
     for spec in project.action_models:
-        for i, clip_id in enumerate(spec.examples):
+        alternates = [i for i in labels[by_id[spec.examples[0]].label] if i in ALTERNATES]
+        for i, clip_id in enumerate(spec.examples + tuple(alternates)):
             c, m = by_id[clip_id], project.motion(clip_id)
             head = (f"**{spec.name}** no return {spec.no_return:g}{', moves body' if spec.moves_body else ''}, "
                     f"at ({spec.position[0]:g}, {spec.position[1]:g})") if i == 0 else ""
-            rows.append(f"| {head} | {clip_id} | `{c.take.rel}` | [{m.trim[0]}, {m.trim[1]}) | {m.key_frame} "
+            shown = f"*{clip_id}* (not in the model)" if clip_id in ALTERNATES else clip_id
+            rows.append(f"| {head} | {shown} | `{c.take.rel}` | [{m.trim[0]}, {m.trim[1]}) | {m.key_frame} "
                         f"| {m.base_foot} | {m.orientation if m.orientation == 'auto' else f'{m.orientation:g}'} |")
     return "\n".join(rows)
 
