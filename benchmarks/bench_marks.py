@@ -8,7 +8,8 @@ References:
   takes' repetition counts come from its README ("the take's 5th jab is left out", ...), in
   `DEMO_REPETITIONS`.
 - **bandai**: `marks_reference.json` beside this file, marked by hand from Bandai takes the demo
-  does not use (how each mark was decided is in the file).
+  did not use then (how each mark was decided is in the file; 8 of its takes are demo examples or
+  alternates since issue 16, marked there by the demo's own rules).
 
 Each reference example is compared with the proposed example that holds its key frame (else the
 one overlapping it most; none: a miss on every figure). Figures per reference and per action, with
