@@ -7,9 +7,11 @@ References:
   "auto" orientation is the project's own estimate, the facing at the trim's first frame). The
   takes' repetition counts come from its README ("the take's 5th jab is left out", ...), in
   `DEMO_REPETITIONS`.
-- **bandai**: `marks_reference.json` beside this file, marked by hand from Bandai takes the demo
-  did not use then (how each mark was decided is in the file; 8 of its takes are demo examples or
-  alternates since issue 16, marked there by the demo's own rules).
+- **bandai**: `marks_reference.json` beside this file, marked by hand from Bandai takes (how each
+  mark was decided is in the file). Only the takes the project does not use count: a take whose
+  file name or bytes equal one of the project's motions is left out (and listed), so the reference
+  measures the proposer on takes its rules were not tuned against, whatever the demo comes to hold
+  (issue 16 made 8 of its takes demo examples or alternates).
 
 Each reference example is compared with the proposed example that holds its key frame (else the
 one overlapping it most; none: a miss on every figure). Figures per reference and per action, with
@@ -23,8 +25,10 @@ reading and forward kinematics alone. Exits 1 when a target fails.
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import sys
+import textwrap
 import time
 import warnings
 from collections import defaultdict
@@ -79,9 +83,15 @@ class Proposer:
         return self.cache[path]
 
 
-def demo_reference(project_dir: Path) -> list[dict]:
-    """The demo's action examples as reference rows."""
+def digest(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def demo_reference(project_dir: Path) -> tuple[list[dict], dict, set[str]]:
+    """The demo's action examples as reference rows, the repetition counts of its multi-strike takes, and
+    what identifies the takes it uses (their file names and content digests)."""
     project = load_project(project_dir)
+    used = {key for clip in project.motions for key in (Path(clip.path).name, digest(project.path(clip.path)))}
     rows = []
     for model in project.action_models:
         for clip_id in model.examples:
@@ -91,21 +101,27 @@ def demo_reference(project_dir: Path) -> list[dict]:
                          "id": clip_id})
     counts = {project.path(c.path): DEMO_REPETITIONS[Path(c.path).name]
               for c in project.motions if Path(c.path).name in DEMO_REPETITIONS}
-    return rows, counts
+    return rows, counts, used
 
 
-def file_reference(path: Path) -> tuple[list[dict], dict]:
+def file_reference(path: Path, used: set[str]) -> tuple[list[dict], dict, list[str], list[str]]:
+    """The reference's rows and repetition counts over the takes not in `used` (file names and digests),
+    and the takes kept and left out."""
     data = json.loads(path.read_text(encoding="utf-8"))
-    rows, counts = [], {}
+    rows, counts, kept, left_out = [], {}, [], []
     for take in data["takes"]:
         file = DATA / take["file"]
+        if file.name in used or digest(file) in used:
+            left_out.append(take["file"])
+            continue
+        kept.append(take["file"])
         for i, ex in enumerate(take["examples"]):
             rows.append({"action": take["action"], "path": file, "trim": tuple(ex["trim"]), "key": ex["key"],
                          "base_foot": ex["base_foot"], "orientation": ex["orientation"],
                          "id": f"{Path(take['file']).stem}#{i + 1}"})
         if take.get("repetitions"):
             counts[file] = take["repetitions"]
-    return rows, counts
+    return rows, counts, kept, left_out
 
 
 def compare(rows: list[dict], counts: dict, proposer: Proposer, verbose: bool) -> dict[str, dict[str, list[bool]]]:
@@ -150,6 +166,11 @@ def compare(rows: list[dict], counts: dict, proposer: Proposer, verbose: bool) -
                 print(f"  repetition {row['id']} {row['trim']}: {len(proposal.examples)} proposed of {counts[path]}, "
                       f"trims {[e.trim.value for e in proposal.examples]}")
     return results
+
+
+def wrapped(head: str, names: list[str]) -> str:
+    return textwrap.fill(", ".join(names) or "none", width=110, initial_indent=head,
+                         subsequent_indent=" " * len(head))
 
 
 def report(name: str, results: dict[str, dict[str, list[bool]]]) -> bool:
@@ -208,10 +229,24 @@ def main() -> int:
     parser.add_argument("--verbose", action="store_true", help="list every example that misses a figure")
     args = parser.parse_args()
     proposer = Proposer()
-    passed = report("demo (projects/demo)", compare(*demo_reference(args.project), proposer, args.verbose))
+    demo_rows, demo_counts, used = demo_reference(args.project)
+    demo_takes = sorted({row["path"].name for row in demo_rows})
+    passed = report(f"demo ({args.project.name}: {len(demo_rows)} examples on {len(demo_takes)} takes)",
+                    compare(demo_rows, demo_counts, proposer, args.verbose))
     if args.reference.exists():
-        passed &= report(f"bandai ({args.reference.name})", compare(*file_reference(args.reference), proposer,
-                                                                    args.verbose))
+        rows, counts, kept, left_out = file_reference(args.reference, used)
+        print(f"\nreference bandai ({args.reference.name}): {len(rows)} examples on the {len(kept)} of its "
+              f"{len(kept) + len(left_out)} takes that {args.project.name} does not use")
+        print(wrapped("  takes: ", [Path(t).stem for t in kept]))
+        if left_out:
+            print(wrapped(f"  left out, {args.project.name} uses them: ", [Path(t).stem for t in left_out]))
+        if rows:
+            passed &= report(f"bandai ({args.reference.name}, takes {args.project.name} does not use)",
+                             compare(rows, counts, proposer, args.verbose))
+        else:
+            print(f"FAIL  {args.project.name} uses every take of {args.reference.name}: nothing left to measure "
+                  "the proposer on unseen takes")
+            passed = False
     else:
         print(f"\nno {args.reference}: the second reference is left out")
         passed = False

@@ -78,6 +78,21 @@ def test_walk_cycles_start_on_the_planted_left_foot(data_dir):
     assert second.trim.value == (52, 84) and abs(second.key_frame.value - 76) <= 3  # projects/demo's walk_normal
 
 
+def test_a_take_ending_on_a_mid_stance_keeps_its_last_whole_cycle(data_dir):
+    # walk-right_tired's last frame, 133, has the ankles 1 cm apart along the travel, closing by 8 cm a
+    # frame: the right passes the planted left within the frame after it (benchmarks/marks_reference.json)
+    motion, character = _load(data_dir, "step/dataset-1_walk-right_tired_001.bvh")
+    tracks = Tracks.of(character, motion)
+    trims = [e.trim.value for e in propose(character, motion).examples]
+    assert len(trims) == 4 and trims[-1] == (trims[-2][1], motion.num_frames)
+    assert all(b == c for (_, b), (c, _) in zip(trims, trims[1:]))
+    assert abs(np.diff([b - a for a, b in trims])).max() <= 2  # the last cycle is as long as the others
+    assert tracks.on_ground("l")[-1]
+    # a cut-off cycle is not proposed: ten frames earlier the right ankle is still far behind
+    cut = motion.slice(0, motion.num_frames - 10)
+    assert [e.trim.value for e in propose(character, cut).examples] == trims[:3]
+
+
 def test_walking_backward_faces_away_from_the_travel(data_dir):
     motion, character = _load(data_dir, "step/dataset-1_walk-back_active_001.bvh")
     proposal = propose(character, motion)

@@ -43,15 +43,19 @@ def lead(tracks: Tracks, side: str = "l", direction: np.ndarray | None = None) -
 
 def mid_stances(tracks: Tracks, side: str = "l", ahead: np.ndarray | None = None) -> list[int]:
     """Frames where the other ankle passes the ankle of `side` along the travel while it is on the ground:
-    the first frame it is level or ahead. Frame 0 counts when the pass fell within the frame before it
-    (a take that starts on a mid-stance)."""
+    the first frame it is level or ahead. A pass within a frame of either end counts: frame 0 when it
+    fell within the frame before it (a take that starts on a mid-stance), and the frame count F (one past
+    the last frame) when it falls within the frame after it (a take that ends on one), so the cycle
+    [start, F) ending there is whole."""
     ahead = lead(tracks, side) if ahead is None else ahead  # > 0 while `side` leads
     if len(ahead) < 2:
         return []
-    ground = tracks.on_ground(side)
+    ground = np.r_[tracks.on_ground(side), tracks.on_ground(side)[-1]]
     passes = list(np.flatnonzero((ahead[:-1] > 0) & (ahead[1:] <= 0)) + 1)
     if ahead[0] <= 0 < 2 * ahead[0] - ahead[1]:  # extrapolated one frame back, `side` still led
         passes.insert(0, 0)
+    if 2 * ahead[-1] - ahead[-2] <= 0 < ahead[-1]:  # extrapolated one frame on, the other ankle is level
+        passes.append(len(ahead))
     return [int(f) for f in passes if ground[f]]
 
 
@@ -85,7 +89,7 @@ def cycles(tracks: Tracks, side: str = "l") -> list[Cycle]:
     for start, stop in zip(stances, stances[1:]):
         key = stride_peak(ahead, start, stop)
         if key is not None:
-            found.append(Cycle(start, stop, key, float(facing[stop] - facing[start])))
+            found.append(Cycle(start, stop, key, float(facing[min(stop, len(facing) - 1)] - facing[start])))
     return found
 
 

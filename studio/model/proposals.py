@@ -8,8 +8,10 @@ The criteria, and why:
   walking backward, turning) travels at 0.5 m/s or more at its 25th percentile, every strike,
   gesture and bow at 0.15 m/s or less.
 - **Locomotion** (`gait`). The examples are gait cycles from one mid-stance of the base foot to the
-  next (the other ankle passing the planted one along the travel), so every example begins and ends
-  in the same phase, planted, and the examples of one model line up in normalised time. The base
+  next (the other ankle passing the planted one along the travel; a pass within a frame of either end
+  of the take counts, so a take that starts or ends on a mid-stance keeps that whole cycle), so every
+  example begins and ends in the same phase, planted, and the examples of one model line up in
+  normalised time. The base
   foot is the left one for every cycle, for the same reason (a cycle from right mid-stance would be
   half a cycle out of phase). Key pose: the stride peak with the base foot leading (the feet
   farthest apart, its heel strike), the sharpest extreme of a stride. Orientation: the facing
