@@ -32,6 +32,7 @@ import textwrap
 import time
 import warnings
 from collections import defaultdict
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -170,11 +171,13 @@ def compare(rows: list[dict], counts: dict, proposer: Proposer, verbose: bool) -
 
 def wrapped(head: str, names: list[str]) -> str:
     return textwrap.fill(", ".join(names) or "none", width=110, initial_indent=head,
-                         subsequent_indent=" " * len(head))
+                         subsequent_indent=" " * len(head), break_on_hyphens=False)
 
 
-def report(name: str, results: dict[str, dict[str, list[bool]]]) -> bool:
+def report(name: str, results: dict[str, dict[str, list[bool]]], lines: Sequence[str] = ()) -> bool:
     print(f"\nreference {name}")
+    for line in lines:
+        print(line)
     print(f"  {'action':<12} {'examples':>8}  {'key ±3 f':>12} {'base foot':>12} {'orient 15°':>12} {'repetitions':>14}")
     passed = True
     totals: dict[str, list[bool]] = defaultdict(list)
@@ -231,21 +234,21 @@ def main() -> int:
     proposer = Proposer()
     demo_rows, demo_counts, used = demo_reference(args.project)
     demo_takes = sorted({row["path"].name for row in demo_rows})
-    passed = report(f"demo ({args.project.name}: {len(demo_rows)} examples on {len(demo_takes)} takes)",
+    name = args.project.name
+    passed = report(f"demo ({name}: {len(demo_rows)} action examples on {len(demo_takes)} takes)",
                     compare(demo_rows, demo_counts, proposer, args.verbose))
     if args.reference.exists():
         rows, counts, kept, left_out = file_reference(args.reference, used)
-        print(f"\nreference bandai ({args.reference.name}): {len(rows)} examples on the {len(kept)} of its "
-              f"{len(kept) + len(left_out)} takes that {args.project.name} does not use")
-        print(wrapped("  takes: ", [Path(t).stem for t in kept]))
+        lines = [f"  {len(rows)} examples on the {len(kept)} of its {len(kept) + len(left_out)} takes that {name} "
+                 "does not use", wrapped("  takes: ", [Path(t).stem for t in kept])]
         if left_out:
-            print(wrapped(f"  left out, {args.project.name} uses them: ", [Path(t).stem for t in left_out]))
+            lines.append(wrapped(f"  left out, {name} uses them: ", [Path(t).stem for t in left_out]))
+        title = f"bandai ({args.reference.name}, takes {name} does not use)"
         if rows:
-            passed &= report(f"bandai ({args.reference.name}, takes {args.project.name} does not use)",
-                             compare(rows, counts, proposer, args.verbose))
+            passed &= report(title, compare(rows, counts, proposer, args.verbose), lines)
         else:
-            print(f"FAIL  {args.project.name} uses every take of {args.reference.name}: nothing left to measure "
-                  "the proposer on unseen takes")
+            print("\n".join([f"\nreference {title}"] + lines))
+            print(f"FAIL  {name} uses every take of {args.reference.name}: nothing left to measure the proposer on")
             passed = False
     else:
         print(f"\nno {args.reference}: the second reference is left out")

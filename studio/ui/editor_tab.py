@@ -9,6 +9,7 @@ from studio.model.character import Character, local_frame
 
 from .context import ProjectContext
 from .follow import follow
+from .proposal_actions import ProposalActions
 from .proposal_bar import ProposalBar
 from .proposal_marks import ProposalMarks
 from .proposer import ProposalService
@@ -37,7 +38,8 @@ class EditorTab(QWidget):
         self.timeline = TimelineView(context)
         self.proposals = ProposalService(context, self)
         self.proposal_marks = ProposalMarks(self.timeline, self.proposals)
-        self.proposal_bar = ProposalBar(context, self.proposals)
+        self.proposal_actions = ProposalActions(context, self.proposals, self)
+        self.proposal_bar = ProposalBar(context, self.proposals, self.proposal_actions)
         below = QWidget()
         column = QVBoxLayout(below)
         column.setContentsMargins(0, 0, 0, 0)

@@ -1,7 +1,8 @@
 """What the motion list does to the document, each gesture one command (`studio.project.authoring`):
 new action model from the selected motions, add them to a model or to the pose model, take them out,
-rename in place, delete a model, remove a motion, locate a moved file. Drops on the tree's groups
-come here too."""
+rename in place, delete a model, remove a motion, locate a moved file; its context menu also holds
+the actions other parts add (`extend_menu`: the proposed marks'). Drops on the tree's groups come
+here too."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -42,7 +43,12 @@ class MotionActions(QObject):
         tree.rename_requested.connect(self._on_rename)
         tree.itemSelectionChanged.connect(self.refresh)
         self._menu: QMenu | None = None
+        self._more: list[QAction] = []
         self.refresh()
+
+    def extend_menu(self, actions: list[QAction]) -> None:
+        """Show ``actions`` (other parts' actions on the current motion) in the context menu, after a separator."""
+        self._more += actions
 
     def _action(self, text: str, slot, key, tip: str) -> QAction:
         action = QAction(text, self)
@@ -92,6 +98,9 @@ class MotionActions(QObject):
             menu.addAction(self.delete_model)
         menu.addSeparator()
         menu.addAction(self.remove_motion)
+        if self._more and ids:
+            menu.addSeparator()
+            menu.addActions(self._more)
         self._menu = menu  # kept alive while it shows (it is shown with popup, which does not block)
         return menu
 

@@ -1,26 +1,41 @@
-"""The proposed marks of the selected motion in one line, and the buttons that take them: Accept (its
-unset marks), Accept all (every motion's), Split into examples (one motion per proposed repetition),
-No return (an action model's time of no return while it is the default). Each is one undoable step;
-the artist's own marks stay (`studio.project.proposing`). A progress bar shows the proposer at work."""
+"""The proposed marks of the selected motion in one line, and buttons for the actions that take them
+(`ProposalActions`: Accept, Accept all, Split into examples, the model's No return; also in the Edit
+menu and the motion list's context menu). A progress bar shows the proposer at work."""
 from __future__ import annotations
 
 import math
 
+from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QProgressBar, QPushButton, QSizePolicy, QWidget
 
-from studio.project.proposing import (accept_all_command, accept_command, matching_example, no_return_command,
-                                      proposed_no_return, split_command)
+from studio.project.proposing import matching_example
 
 from .context import ProjectContext
+from .proposal_actions import ProposalActions
 from .proposer import ProposalService
+
+
+def _button(text: str, action: QAction) -> QPushButton:
+    """A button that triggers ``action`` and follows its enabled state and tooltip."""
+    button = QPushButton(text)
+    button.clicked.connect(action.trigger)
+
+    def follow():
+        button.setEnabled(action.isEnabled())
+        shortcut = action.shortcut().toString()
+        button.setToolTip(action.toolTip() + (f" ({shortcut})" if shortcut else ""))
+    action.changed.connect(follow)
+    follow()
+    return button
 
 
 class ProposalBar(QWidget):
     """Summary and actions for the context's current motion."""
 
-    def __init__(self, context: ProjectContext, service: ProposalService, parent: QWidget | None = None):
+    def __init__(self, context: ProjectContext, service: ProposalService, actions: ProposalActions,
+                 parent: QWidget | None = None):
         super().__init__(parent)
-        self.context, self.service = context, service
+        self.context, self.service, self.actions = context, service, actions
         self.summary = QLabel()
         self.summary.setWordWrap(False)
         # a long summary or the progress bar coming and going never resizes the timeline above
@@ -31,13 +46,10 @@ class ProposalBar(QWidget):
         policy = self.progress.sizePolicy()
         policy.setRetainSizeWhenHidden(True)
         self.progress.setSizePolicy(policy)
-        self.accept_button = QPushButton("Accept")
-        self.accept_button.setToolTip("Set this motion's unset marks to the proposed ones (one undo step)")
-        self.accept_all_button = QPushButton("Accept all")
-        self.accept_all_button.setToolTip("Set the unset marks of every motion to the proposed ones (one undo step)")
-        self.split_button = QPushButton("Split into examples")
-        self.split_button.setToolTip("One motion per proposed repetition: the same file, its own trim and marks")
-        self.no_return_button = QPushButton()
+        self.accept_button = _button("Accept", actions.accept)
+        self.accept_all_button = _button("Accept all", actions.accept_all)
+        self.split_button = _button("Split into examples", actions.split)
+        self.no_return_button = _button("", actions.no_return)
         row = QHBoxLayout(self)
         row.setContentsMargins(0, 0, 0, 0)
         row.addWidget(self.summary, 1)
@@ -47,30 +59,15 @@ class ProposalBar(QWidget):
         kept = self.no_return_button.sizePolicy()
         kept.setRetainSizeWhenHidden(True)
         self.no_return_button.setSizePolicy(kept)
-        self.accept_button.clicked.connect(self._on_accept)
-        self.accept_all_button.clicked.connect(self._on_accept_all)
-        self.split_button.clicked.connect(self._on_split)
-        self.no_return_button.clicked.connect(self._on_no_return)
         service.progress.connect(self._on_progress)
-        service.proposed.connect(self.refresh)
-        for signal in (context.motion_selected, context.project_changed, context.project_opened):
-            signal.connect(self.refresh)
+        actions.refreshed.connect(self.refresh)
         self._on_progress(0, 0)
         self.refresh()
-
-    def _model(self) -> str | None:
-        """The first action model using the current motion."""
-        motion_id = self.context.current_motion
-        return next((m.name for m in self.context.project.action_models if motion_id in m.examples), None)
 
     def refresh(self, *_) -> None:
         motion_id = self.context.current_motion
         proposal = None if motion_id is None else self.service.of_motion(motion_id)
         example = None if proposal is None else matching_example(proposal, self.context.project.motion(motion_id))
-        project = self.context.project
-        self.accept_button.setEnabled(example is not None and accept_command(project, motion_id, proposal) is not None)
-        self.split_button.setEnabled(proposal is not None and split_command(project, motion_id, proposal) is not None)
-        self.accept_all_button.setEnabled(project is not None and bool(self.service.by_motion()))
         self._refresh_no_return()
         if motion_id is None:
             self.summary.setText("")
@@ -96,40 +93,12 @@ class ProposalBar(QWidget):
         self.summary.setToolTip("\n".join(lines))
 
     def _refresh_no_return(self) -> None:
-        model = None if self.context.current_motion is None else self._model()
-        proposed = None if model is None else proposed_no_return(self.context.project, model,
-                                                                 self.service.by_motion())
+        proposed = self.actions.proposed_no_return
         self.no_return_button.setVisible(proposed is not None)
-        if proposed is None:
-            return
-        self.no_return_button.setText(f"No return of {model}: {proposed.value:.2f}")
-        self.no_return_button.setToolTip(f"({proposed.confidence:.2f}) {proposed.reason}; taken only while the "
-                                         "model's time of no return is the default 0.5")
-        command = no_return_command(self.context.project, model, self.service.by_motion())
-        self.no_return_button.setEnabled(command is not None)
+        if proposed is not None:
+            self.no_return_button.setText(f"No return of {self.actions.model()}: {proposed.value:.2f}")
 
     def _on_progress(self, done: int, total: int) -> None:
         self.progress.setVisible(total > 0 and done < total)
         self.progress.setRange(0, max(total, 1))
         self.progress.setValue(done)
-
-    def _push(self, command) -> None:
-        if command is not None:
-            self.context.push(command)
-
-    def _on_accept(self) -> None:
-        motion_id = self.context.current_motion
-        self._push(accept_command(self.context.project, motion_id, self.service.of_motion(motion_id)))
-
-    def _on_accept_all(self) -> None:
-        self._push(accept_all_command(self.context.project, self.service.by_motion()))
-
-    def _on_split(self) -> None:
-        motion_id = self.context.current_motion
-        command = split_command(self.context.project, motion_id, self.service.of_motion(motion_id))
-        if command is not None and self.context.push(command):
-            self.context.select_motion(command.new_ids[0])
-
-    def _on_no_return(self) -> None:
-        model = self._model()
-        self._push(no_return_command(self.context.project, model, self.service.by_motion()))

@@ -1,9 +1,12 @@
 """Proposed marks in the editor: import proposes in the background with progress, dashed marks on the
 timeline, Split into examples and Accept / Accept all clicked as one undoable step each, the artist's
-marks kept."""
+marks kept; the same actions from the motion list's context menu, the Edit menu and their shortcuts."""
 from __future__ import annotations
 
+from gui_helpers import choose, context_menu, window_click
 from PySide6.QtCore import Qt
+from PySide6.QtTest import QTest
+from PySide6.QtWidgets import QApplication
 from window_helpers import dialogs, folder, open_built, settings_file, window  # noqa: F401
 
 from studio.project import commands, project_to_dict
@@ -103,3 +106,77 @@ def test_a_new_scale_proposes_again_for_the_new_character(qtbot, window, folder,
     assert service.of_motion(kick) is None or service.of_motion(kick) is not first
     qtbot.waitUntil(lambda: service.of_motion(kick) is not None, timeout=60000)
     assert service.of_motion(kick) is not first and service.of_motion(kick).kind.value == "gait"
+
+
+def _row(window, motion_id, group=0):
+    tree = window.motion_panel.tree
+    item = window.motion_panel.item(motion_id, group)
+    tree.scrollToItem(item)
+    return tree.visualItemRect(item).center()
+
+
+def _marks(clip):
+    return tuple(clip.trim), clip.key_frame, clip.base_foot, clip.orientation
+
+
+def _activate(qtbot, window):
+    """Make the window the active one, so that its shortcuts reach it."""
+    window.activateWindow()
+    qtbot.waitUntil(lambda: QApplication.activeWindow() is window, timeout=5000)
+
+
+def _edit_menu(qtbot, window):
+    """Click Edit in the menu bar; the menu that opens."""
+    bar = window.menuBar()
+    edit = next(a for a in bar.actions() if a.text() == "&Edit")
+    window_click(bar, bar.actionGeometry(edit).center())
+    qtbot.waitUntil(lambda: edit.menu().isVisible(), timeout=2000)
+    return edit.menu()
+
+
+def test_the_motion_list_menu_the_edit_menu_and_shortcuts_take_proposals(qtbot, window, folder, data_dir):
+    from studio.project import ActionModelSpec
+
+    window.resize(1400, 900)
+    window.show()
+    _activate(qtbot, window)
+    service, (punch, kick, walk), _ = _imported(window, qtbot, folder, data_dir, PUNCH, KICK, WALK)
+    context, tree = window.context, window.motion_panel.tree
+    # right-click the punch take in the motion list: Split into its five jabs
+    menu = context_menu(qtbot, tree.viewport(), _row(window, punch))
+    assert context.current_motion == punch
+    texts = [a.text() for a in menu.actions()]
+    assert f"Accept Proposed Marks of {punch}" in texts and "Accept All Proposed Marks" in texts
+    choose(qtbot, menu, f"Split {punch} into Proposed Examples")
+    jabs = [c.id for c in context.project.motions if c.id.startswith(punch + "_")]
+    assert len(jabs) == 5 and punch not in [c.id for c in context.project.motions]
+    assert context.current_motion == jabs[0] and window.undo_action.text() == f"Undo Split {punch} into 5 examples"
+    # Edit ▸ Accept Proposed Marks of the kick take, then the same by its shortcut after an undo
+    window_click(tree.viewport(), _row(window, kick))
+    assert context.current_motion == kick and context.project.motion(kick).key_frame is None
+    choose(qtbot, _edit_menu(qtbot, window), f"Accept Proposed Marks of {kick}")
+    accepted = _marks(context.project.motion(kick))
+    trim, key, _, orientation = accepted
+    assert key is not None and trim[0] < key < trim[1] < 300 and orientation != "auto"
+    window.undo_action.trigger()
+    assert _marks(context.project.motion(kick)) == ((0, 358), None, "left", "auto")
+    _activate(qtbot, window)  # a closed menu leaves no window active under a bare X server
+    QTest.keyClick(window, Qt.Key.Key_Return, Qt.KeyboardModifier.ControlModifier)
+    assert _marks(context.project.motion(kick)) == accepted
+    assert not window.editor.proposal_actions.accept.isEnabled()  # nothing unset is left: the button says so too
+    assert not window.editor.proposal_bar.accept_button.isEnabled()
+    # Ctrl+Shift+Return: Accept All (the walk's marks), Ctrl+E: the walk split into its cycles
+    QTest.keyClick(window, Qt.Key.Key_Return, Qt.KeyboardModifier.ControlModifier | Qt.KeyboardModifier.ShiftModifier)
+    assert context.project.motion(walk).key_frame is not None
+    window.undo_action.trigger()
+    window_click(tree.viewport(), _row(window, walk))
+    cycles = len(service.of_motion(walk).examples)
+    QTest.keyClick(window, Qt.Key.Key_E, Qt.KeyboardModifier.ControlModifier)
+    assert cycles >= 3 and len([c for c in context.project.motions if c.id.startswith(walk + "_")]) == cycles
+    # a model of the jabs takes its proposed time of no return from a jab's context menu
+    context.push(commands.add_action_model(context.project, ActionModelSpec(name="jabs", examples=tuple(jabs[:4]))))
+    menu = context_menu(qtbot, tree.viewport(), _row(window, jabs[1]))
+    entry = next(a for a in menu.actions() if a.text().startswith("Set No Return of jabs to 0."))
+    choose(qtbot, menu, entry.text())
+    assert 0.45 <= context.project.action_model("jabs").no_return <= 0.7
+    assert not window.editor.proposal_actions.no_return.isEnabled()
