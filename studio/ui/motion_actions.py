@@ -8,13 +8,14 @@ from __future__ import annotations
 from pathlib import Path
 
 from PySide6.QtCore import QObject
-from PySide6.QtGui import QAction, QKeySequence
+from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QFileDialog, QMenu, QTreeWidgetItem
 
 from studio.project import ProjectError, authoring, commands, relocate
 from studio.project.commands import Command, Macro
 from studio.project.references import missing_motions
 
+from .actions import make_action
 from .context import ProjectContext
 from .importer import BVH_FILTER
 from .motion_tree import ACTION, ID_ROLE, POSE, UNUSED, MotionTree
@@ -26,19 +27,21 @@ class MotionActions(QObject):
     def __init__(self, context: ProjectContext, tree: MotionTree, parent: QObject | None = None):
         super().__init__(parent)
         self.context, self.tree = context, tree
-        self.new_model = self._action("New Action Model from Selection", self.create_model, "Ctrl+Shift+N",
-                                      "Make an action model of the 2–5 selected motions (key poses they lack "
-                                      "start at the middle of their trim)")
-        self.add_pose = self._action("Add as Pose Examples", self._on_add_pose, None,
-                                     "Add the selected motions' poses to the pose model: the playhead's frame "
-                                     "for the motion shown, the key pose (or the trim's middle) for the others")
-        self.rename = self._action("Rename", self._on_rename_action, "F2", "Rename the motion or the action model in place")
-        self.delete_model = self._action("Delete Action Model", self._on_delete_model, None,
-                                         "Delete the action model (its motions stay in the project)")
-        self.remove_motion = self._action("Remove Motion from Project", self.remove_selected, None,
-                                          "Remove the motion, its pose examples and its place in action models")
-        self.locate = self._action("Locate File…", self.locate_current, None,
-                                   "Find the motion's moved file; other missing files in that folder are found too")
+        self.new_model = make_action(self, "New Action Model from Selection", self.create_model, "Ctrl+Shift+N",
+                                     "Make an action model of the 2–5 selected motions (key poses they lack "
+                                     "start at the middle of their trim)")
+        self.add_pose = make_action(self, "Add as Pose Examples", self._on_add_pose, None,
+                                    "Add the selected motions' poses to the pose model: the playhead's frame "
+                                    "for the motion shown, the key pose (or the trim's middle) for the others")
+        self.rename = make_action(self, "Rename", self._on_rename_action, "F2",
+                                  "Rename the motion or the action model in place")
+        self.delete_model = make_action(self, "Delete Action Model", self._on_delete_model, None,
+                                        "Delete the action model (its motions stay in the project)")
+        self.remove_motion = make_action(self, "Remove Motion from Project", self.remove_selected, None,
+                                         "Remove the motion, its pose examples and its place in action models")
+        self.locate = make_action(self, "Locate File…", self.locate_current, None,
+                                  "Find the motion's moved file; other missing files in that folder are "
+                                  "found too")
         tree.dropped.connect(self._on_dropped)
         tree.rename_requested.connect(self._on_rename)
         tree.itemSelectionChanged.connect(self.refresh)
@@ -49,15 +52,6 @@ class MotionActions(QObject):
     def extend_menu(self, actions: list[QAction]) -> None:
         """Show ``actions`` (other parts' actions on the current motion) in the context menu, after a separator."""
         self._more += actions
-
-    def _action(self, text: str, slot, key, tip: str) -> QAction:
-        action = QAction(text, self)
-        action.setToolTip(tip)
-        action.setStatusTip(tip)
-        if key is not None:
-            action.setShortcut(QKeySequence(key))
-        action.triggered.connect(lambda checked=False: slot())
-        return action
 
     def refresh(self) -> None:
         ids = self.tree.selected_motions()

@@ -5,11 +5,12 @@ the Edit menu and the motion list's context menu all trigger these, so they agre
 from __future__ import annotations
 
 from PySide6.QtCore import QObject, Signal
-from PySide6.QtGui import QAction, QKeySequence
+from PySide6.QtGui import QAction
 
 from studio.project.proposing import (accept_all_command, accept_command, matching_example, no_return_command,
                                       proposed_no_return, split_command)
 
+from .actions import make_action
 from .context import ProjectContext
 from .proposer import ProposalService
 
@@ -25,14 +26,14 @@ class ProposalActions(QObject):
     def __init__(self, context: ProjectContext, service: ProposalService, parent: QObject | None = None):
         super().__init__(parent)
         self.context, self.service = context, service
-        self.accept = self._action("Accept Proposed Marks", self._on_accept, "Ctrl+Return",
-                                   "Set the current motion's unset marks to the proposed ones (one undo step)")
-        self.accept_all = self._action("Accept All Proposed Marks", self._on_accept_all, "Ctrl+Shift+Return",
-                                       "Set the unset marks of every motion to the proposed ones (one undo step)")
-        self.split = self._action("Split into Proposed Examples", self._on_split, "Ctrl+E",
-                                  "One motion per proposed repetition of the current motion: the same file, its "
-                                  "own trim and marks (one undo step)")
-        self.no_return = self._action("Take Proposed No Return", self._on_no_return, None, NO_RETURN_TIP)
+        self.accept = make_action(self, "Accept Proposed Marks", self._on_accept, "Ctrl+Return",
+                                  "Set the current motion's unset marks to the proposed ones (one undo step)")
+        self.accept_all = make_action(self, "Accept All Proposed Marks", self._on_accept_all, "Ctrl+Shift+Return",
+                                      "Set the unset marks of every motion to the proposed ones (one undo step)")
+        self.split = make_action(self, "Split into Proposed Examples", self._on_split, "Ctrl+E",
+                                 "One motion per proposed repetition of the current motion: the same file, its "
+                                 "own trim and marks (one undo step)")
+        self.no_return = make_action(self, "Take Proposed No Return", self._on_no_return, None, NO_RETURN_TIP)
         self.proposed_no_return = None
         """The proposed no return (`Proposed`) of the current motion's model, or None."""
         service.proposed.connect(self.refresh)
@@ -42,15 +43,6 @@ class ProposalActions(QObject):
 
     def all(self) -> list[QAction]:
         return [self.accept, self.accept_all, self.split, self.no_return]
-
-    def _action(self, text: str, slot, key: str | None, tip: str) -> QAction:
-        action = QAction(text, self)
-        action.setToolTip(tip)
-        action.setStatusTip(tip)
-        if key is not None:
-            action.setShortcut(QKeySequence(key))
-        action.triggered.connect(lambda checked=False: slot())
-        return action
 
     def model(self) -> str | None:
         """The first action model using the current motion."""
