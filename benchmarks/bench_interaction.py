@@ -220,7 +220,7 @@ def measure_drags(app, window, motion_id: str, steps: int) -> dict:
     end = clip.trim[1]
     trim_times = drag_steps(app, timeline.plot, _there_and_back(end, key + 2, steps), y)
     _drain(app, 0.3)
-    return {"key": key_times, "trim": trim_times, "curve": timeline.curve.getData(), "frames": (clip.trim, key),
+    return {"key": key_times, "trim": trim_times, "curve": next(c for c in timeline.curves.values() if c.isVisible()).getData(), "frames": (clip.trim, key),
             "positions": context.positions(motion_id), "parents": context.character.skeleton.parents,
             "size": (timeline.plot.width(), timeline.plot.height())}
 

@@ -1,5 +1,6 @@
-"""The timeline of the selected motion: body speed over frames, the playhead, the key-pose mark, the
-trim range and the pose examples; play/pause and scrub. A mark drag is previewed (view state, the
+"""The timeline of the selected motion: curves of its end effectors over frames (reach from the
+pelvis, height or speed of the hands, feet, head, centre of mass: `curve_picker`), the playhead, the
+key-pose mark, the trim range and the pose examples; play/pause and scrub. A mark drag is previewed (view state, the
 key-pose drag also moves the playhead, so the viewport shows that pose) and pushed as one undoable
 command on release."""
 from __future__ import annotations
@@ -9,16 +10,23 @@ import pyqtgraph as pg
 from PySide6.QtCore import QElapsedTimer, QSignalBlocker, Qt, QTimer
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSpinBox, QStyle, QVBoxLayout, QWidget
 
+from studio.model.character import local_frame
+from studio.model.effectors import EFFECTORS, QUANTITIES, effector_curve
 from studio.project import commands
 
 from .context import ProjectContext
+from .curve_picker import CurvePicker, pen
 from .follow import follow
 from .drag import MarkDrag
 
-PLAYHEAD_PEN = pg.mkPen((255, 200, 60), width=2)
+PLAYHEAD_PEN = pg.mkPen((255, 190, 40), width=2)
+PLAYHEAD_HOVER_PEN = pg.mkPen((255, 225, 130), width=3)  # its own colour, lighter: never a mark's
 KEY_PEN = pg.mkPen((235, 70, 70), width=3)
+KEY_HOVER_PEN = pg.mkPen((235, 70, 70), width=5)
 TRIM_BRUSH = pg.mkBrush(90, 150, 230, 45)
 TRIM_PEN = pg.mkPen((90, 150, 230), width=2)
+TRIM_HOVER_PEN = pg.mkPen((90, 150, 230), width=4)
+TRIM_HOVER_BRUSH = pg.mkBrush(90, 150, 230, 70)
 
 
 def held(region: pg.LinearRegionItem) -> bool:
@@ -35,17 +43,19 @@ class TimelineView(QWidget):
         self.plot = pg.PlotWidget()
         self.plot.setMouseEnabled(x=True, y=False)
         self.plot.setLabel("bottom", "frame")
-        self.plot.setLabel("left", "body speed", units="m/s")
+        self.plot.getAxis("left").enableAutoSIPrefix(False)  # m and m/s on every motion, never mm/s
         self.plot.showGrid(x=True, y=False, alpha=0.25)
         self.plot.setMenuEnabled(False)
         self.plot.setToolTip("Click or drag to move the playhead; drag the red key-pose line, the blue trim "
                              "edges or the whole range; the wheel zooms in time")
-        self.curve = self.plot.plot(pen=pg.mkPen((170, 180, 200), width=1.5))
-        self.trim = pg.LinearRegionItem(brush=TRIM_BRUSH, pen=TRIM_PEN)
+        self.picker = CurvePicker()
+        self.curves = {name: self.plot.plot(pen=pen(name)) for name in EFFECTORS}
+        self.trim = pg.LinearRegionItem(brush=TRIM_BRUSH, pen=TRIM_PEN, hoverBrush=TRIM_HOVER_BRUSH,
+                                        hoverPen=TRIM_HOVER_PEN)
         self.trim.setZValue(-10)
-        self.key = pg.InfiniteLine(movable=True, pen=KEY_PEN, label="key pose",
+        self.key = pg.InfiniteLine(movable=True, pen=KEY_PEN, hoverPen=KEY_HOVER_PEN, label="key pose",
                                    labelOpts={"position": 0.92, "color": (235, 70, 70)})
-        self.playhead = pg.InfiniteLine(movable=True, pen=PLAYHEAD_PEN)
+        self.playhead = pg.InfiniteLine(movable=True, pen=PLAYHEAD_PEN, hoverPen=PLAYHEAD_HOVER_PEN)
         self.key.setZValue(5)  # above the playhead, which a click anywhere also moves
         self.poses = pg.ScatterPlotItem(symbol="t", size=11, brush=pg.mkBrush(120, 220, 140), pen=None)
         for item in (self.trim, self.poses, self.key, self.playhead):
@@ -68,6 +78,7 @@ class TimelineView(QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addLayout(row)
+        layout.addWidget(self.picker)
         layout.addWidget(self.plot, 1)
 
         self.key_drag = MarkDrag(context, lambda: ("key_frame", self.motion_id), lambda: self._clip().key_frame,
@@ -83,6 +94,7 @@ class TimelineView(QWidget):
         self.frame_box.valueChanged.connect(context.set_frame)
         self.play_button.toggled.connect(self.set_playing)
         self.key_button.clicked.connect(self._on_key_here)
+        self.picker.changed.connect(self._show_curves)
 
         self._clock = QElapsedTimer()
         self._play_from = 0
@@ -91,7 +103,7 @@ class TimelineView(QWidget):
         context.motion_selected.connect(self._on_motion_selected)
         context.frame_changed.connect(self._on_frame_changed)
         follow(context, self, {"trim_changed": self._on_clip_changed, "key_frame_changed": self._on_clip_changed,
-                         "pose_example_added": self._refresh_marks, "pose_example_removed": self._refresh_marks})
+                               "pose_example_added": self._refresh_marks, "pose_example_removed": self._refresh_marks})
         context.project_opened.connect(lambda: self._on_motion_selected(None))
         self._on_motion_selected(None)
 
@@ -134,7 +146,8 @@ class TimelineView(QWidget):
         for widget in (self.plot, self.play_button, self.frame_box, self.key_button):
             widget.setEnabled(enabled)
         if not enabled:
-            self.curve.setData([], [])
+            for curve in self.curves.values():
+                curve.setData([], [])
             for item in (self.trim, self.key, self.playhead, self.poses):
                 item.setVisible(False)
             return
@@ -142,10 +155,7 @@ class TimelineView(QWidget):
             positions = self.context.positions(motion_id)
         except (ValueError, OSError):  # an unreadable file, or one that does not fit: the viewport says why
             return self._on_motion_selected(None)
-        frame_time = self.context.motion(motion_id).frame_time
-        speed = np.linalg.norm(np.diff(positions, axis=0), axis=-1).mean(axis=1) / frame_time
         frames = len(positions)
-        self.curve.setData(np.arange(1, frames), speed)
         for item in (self.trim, self.playhead):
             item.setVisible(True)
         with QSignalBlocker(self.playhead), QSignalBlocker(self.trim):  # new bounds are no drag
@@ -154,9 +164,32 @@ class TimelineView(QWidget):
         with QSignalBlocker(self.frame_box):
             self.frame_box.setRange(0, frames - 1)
         self.plot.setXRange(0, frames, padding=0.02)
-        self.plot.setYRange(0, max(float(speed.max(initial=0.0)), 0.5), padding=0.05)
-        self._refresh_marks()
+        self._show_curves()
         self._on_frame_changed(self.context.frame)
+
+    def _show_curves(self) -> None:
+        """The picked effectors' curves of the picked quantity, in the motion's local frame at its
+        trim start (m, m/s); the y axis fits them. (No local frame changes a height, a speed or a
+        reach: its origin is on the ground and it turns about y, so a new trim, base foot or
+        orientation leaves the curves as they are.)"""
+        if self.motion_id is None or not self.plot.isEnabled():
+            return
+        quantity, shown = self.picker.quantity, self.picker.effectors
+        self.plot.setLabel("left", quantity.split()[0], units=QUANTITIES[quantity])  # "reach (m)": the box says more
+        character, motion = self.context.character, self.context.motion(self.motion_id)
+        positions, clip = self.context.positions(self.motion_id), self._clip()
+        frame = local_frame(character, motion, clip.trim[0], clip.base_foot,
+                            None if clip.orientation == "auto" else float(clip.orientation))
+        low, high = 0.0, 0.5 if quantity == "speed" else 0.2
+        for name, curve in self.curves.items():
+            curve.setVisible(name in shown)
+            if name not in shown:
+                continue
+            values = effector_curve(positions, character.roles, frame, motion.frame_time, name, quantity)
+            curve.setData(np.arange(len(values)), values)
+            low, high = min(low, float(values.min())), max(high, float(values.max()))
+        self.plot.setYRange(low, high, padding=0.05)
+        self._refresh_marks()  # the pose examples' marks sit near the top
 
     def _refresh_marks(self) -> None:
         if self.motion_id is None or not self.plot.isEnabled():
