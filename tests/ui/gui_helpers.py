@@ -21,6 +21,18 @@ def open_context(folder: Path) -> ProjectContext:
     return context
 
 
+def shown_performance_tab(qtbot, context: ProjectContext, size: tuple[int, int]):
+    """A PerformanceTab on `context`, shown at `size` (pixels) and exposed; stop its devices after."""
+    from studio.ui.performance_tab import PerformanceTab
+
+    tab = PerformanceTab(context)
+    qtbot.addWidget(tab)
+    tab.resize(*size)
+    tab.show()
+    qtbot.waitExposed(tab)
+    return tab
+
+
 def drawn_pixels(view, size=(240, 200)) -> int:
     """Pixels of a GL view that stand out from its dark background (the bones and joints)."""
     image = view.renderToArray(size)  # (h, w, 4) BGRA

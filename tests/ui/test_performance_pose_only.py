@@ -6,22 +6,17 @@ import shutil
 
 import numpy as np
 import pytest
+from gui_helpers import shown_performance_tab
 from PySide6.QtCore import Qt
 
 from studio.project import load_project, save_project
 from studio.runtime.controller import ActionState
 from studio.ui.context import ProjectContext
-from studio.ui.performance_tab import PerformanceTab
 
 
 @pytest.fixture
 def tab(qtbot):
-    context = ProjectContext()
-    tab = PerformanceTab(context)
-    qtbot.addWidget(tab)
-    tab.resize(1000, 700)
-    tab.show()
-    qtbot.waitExposed(tab)
+    tab = shown_performance_tab(qtbot, ProjectContext(), (1000, 700))
     yield tab
     tab.devices.stop()
 

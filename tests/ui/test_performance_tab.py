@@ -7,6 +7,7 @@ import shutil
 
 import numpy as np
 import pytest
+from gui_helpers import shown_performance_tab
 from PySide6.QtCore import QPointF, Qt
 from PySide6.QtWidgets import QDialogButtonBox
 
@@ -15,7 +16,6 @@ from studio.runtime.controller import ActionState
 from studio.runtime.timing import TickClock
 from studio.ui.context import ProjectContext
 from studio.ui.export_dialog import ExportDialog
-from studio.ui.performance_tab import PerformanceTab
 
 HANDS = "hands/leapjs-playback"
 
@@ -39,11 +39,7 @@ def project_copy(small_project, tmp_path):
 def tab(qtbot, project_copy):
     context = ProjectContext()
     context.open(project_copy)
-    tab = PerformanceTab(context)
-    qtbot.addWidget(tab)
-    tab.resize(1100, 760)
-    tab.show()
-    qtbot.waitExposed(tab)
+    tab = shown_performance_tab(qtbot, context, (1100, 760))
     yield tab
     tab.devices.stop()
 
