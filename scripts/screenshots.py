@@ -2,8 +2,11 @@
 
     xvfb-run -a -s "-screen 0 1600x1000x24" .venv/bin/python scripts/screenshots.py [PROJECT] [--out DIR]
 
-The Motions tab shows the first action model's first example at its key pose. The window's settings
-go to a temporary file, so the user's recent projects and layout are left alone. The pictures come
+The Motions tab shows the first action model's first example at its key pose. Then the model
+editing: model-editing.png (the motion list's right-click menu on three selected motions, over the
+Action models tab) and moved-files.png (a copy of the project whose motions/punch folder moved away:
+the missing rows, and a model that says why it is not built). The window's settings go to a
+temporary file, so the user's recent projects and layout are left alone. The pictures come
 from the screen (the 3D views are GL windows a widget grab leaves blank); beside each file the
 script prints how much of each 3D view's height the character's silhouette fills.
 """
@@ -12,6 +15,7 @@ from __future__ import annotations
 import argparse
 import os
 import re
+import shutil
 import sys
 import tempfile
 from pathlib import Path
@@ -67,10 +71,57 @@ def main() -> int:
             shares = [silhouette_share(image, rect_in(window, view)) for view in figure_views(window)]
             print(file.relative_to(ROOT) if file.is_relative_to(ROOT) else file,
                   " ".join(f"{100 * share:.0f}%" for share in shares) or "")
+        for file in model_editing(window, Path(temp), args.project, args.out):
+            print(file.relative_to(ROOT) if file.is_relative_to(ROOT) else file)
         window.context.undo.set_clean()  # nothing to save: close without asking
         window.close()
     app.processEvents()
     return 0
+
+
+def screen(window):
+    """The window's part of the screen, the popup menus over it included."""
+    from PySide6.QtGui import QGuiApplication
+
+    frame = window.frameGeometry()
+    return QGuiApplication.primaryScreen().grabWindow(0, frame.x(), frame.y(), frame.width(), frame.height())
+
+
+def model_editing(window, temp: Path, project: Path, out: Path) -> list[Path]:
+    """The motion list's menu on three selected motions; a project whose punch files moved away."""
+    context, tree = window.context, window.motion_panel.tree
+    models = context.project.action_models
+    if not models:
+        return []
+    model = next((m for m in models if m.name == "walk"), None) or next((m for m in models if len(m.examples) >= 3),
+                                                                        models[0])
+    window.tabs.setCurrentWidget(window.action_tab)
+    window.action_tab.models.setCurrentRow(models.index(model))
+    group = tree.group_item(("action", model.name))
+    rows = [group.child(i) for i in range(min(3, group.childCount()))]
+    tree.setCurrentItem(rows[1])
+    for row in rows:
+        row.setSelected(True)
+    tree.scrollToItem(rows[-1])
+    settle(1200)
+    point = tree.visualItemRect(rows[1]).center()
+    menu = window.motion_panel.actions.menu(rows[1])
+    menu.popup(tree.viewport().mapToGlobal(point))
+    settle(600)
+    shots = [out / "model-editing.png"]
+    screen(window).save(str(shots[-1]))
+    menu.close()
+    moved = temp / "moved" / project.name
+    shutil.copytree(project, moved, ignore=shutil.ignore_patterns("takes", "*.autosave"))
+    if (moved / "motions" / "punch").is_dir():
+        shutil.move(moved / "motions" / "punch", temp / "moved" / "punch")
+        context.open(moved)
+        window.action_tab.models.setCurrentRow(0)
+        tree.scrollToItem(tree.item(models[0].examples[0], 1))
+        settle(1500)
+        shots.append(out / "moved-files.png")
+        screen(window).save(str(shots[-1]))
+    return shots
 
 
 if __name__ == "__main__":

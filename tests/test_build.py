@@ -45,11 +45,12 @@ def test_missing_files_leave_out_the_models_that_need_them_and_the_rest_build(sm
     (tmp_path / "project.json").write_text(json.dumps(data))
     built = load_project(tmp_path).build()
     assert [a.name for a in built.actions] == ["jab", "turn"] and len(built.selection) == 2
-    assert built.skipped["walk"] == "not built: file not found for walk1 (moved/dataset-1_walk_active_001.bvh)"
+    assert built.skipped["walk"] == "not built: file not found: moved/dataset-1_walk_active_001.bvh (walk1)"
     assert len(built.pose_examples) == 11
-    assert built.skipped["pose model"].startswith("built without 1 of its 12 example poses: file not found for pose3")
+    assert built.skipped["pose model"] == ("built without 1 of its 12 example poses: file not found: "
+                                           "moved/dataset-1_bow_chimpira_001.bvh (pose3)")
     np.testing.assert_array_equal(built.selection.positions, [(-0.5, 0.0), (0.5, 0.8)])
     assert main(["build", str(tmp_path)]) == 1  # the report, and why it is not whole
     captured = capsys.readouterr()
     assert "jab: 3 examples" in captured.out and "walk: 3 examples" not in captured.out
-    assert "studio build: walk: not built: file not found for walk1" in captured.err
+    assert "studio build: walk: not built: file not found: moved/dataset-1_walk_active_001.bvh" in captured.err

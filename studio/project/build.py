@@ -294,14 +294,18 @@ def build_project(project, progress: Callable[[float, str], None] | None = None,
 def _skipped(project, missing: set[str]) -> dict[str, str]:
     """What a build leaves out for the motions in ``missing``: model (or "pose model") -> why."""
     def files(ids) -> str:
-        return ", ".join(f"{i} ({project.motion(i).path})" for i in ids)
+        """'file not found: a.bvh (m1, m2); b.bvh (m3)', by file."""
+        by_path: dict[str, list[str]] = {}
+        for i in dict.fromkeys(ids):
+            by_path.setdefault(project.motion(i).path, []).append(i)
+        return "file not found: " + "; ".join(f"{path} ({', '.join(ids)})" for path, ids in by_path.items())
 
-    skipped = {spec.name: f"not built: file not found for {files(m for m in spec.examples if m in missing)}"
+    skipped = {spec.name: f"not built: {files(m for m in spec.examples if m in missing)}"
                for spec in project.action_models if missing & set(spec.examples)}
     poses = [e.motion for e in project.pose_model.examples if e.motion in missing]
     if poses:
         skipped[POSE_ANCHOR] = (f"built without {len(poses)} of its {len(project.pose_model.examples)} example "
-                                f"poses: file not found for {files(dict.fromkeys(poses))}")
+                                f"poses: {files(poses)}")
     return skipped
 
 

@@ -112,6 +112,7 @@ class ActionModelTab(QWidget):
         self.title.setTextFormat(Qt.TextFormat.RichText)
         self.statement = QLabel()
         self.statement.setWordWrap(True)
+        self.statement.setAlignment(Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignLeft)
         self.components_spin = QSpinBox()
         self.components_spin.setRange(1, 5)
         self.components_spin.setPrefix("components n' = ")
@@ -168,7 +169,7 @@ class ActionModelTab(QWidget):
         top.addWidget(left)
         top.addWidget(right)
         top.setSizes([330, 950])
-        body = QSplitter(Qt.Orientation.Vertical)
+        self.body = body = QSplitter(Qt.Orientation.Vertical)
         body.addWidget(top)
         body.addWidget(self.timeline)
         body.setSizes([560, 200])
@@ -197,27 +198,37 @@ class ActionModelTab(QWidget):
     # --- model -> view -------------------------------------------------------------------------
 
     def _on_built(self, *_message) -> None:
-        model = self.model
-        self.setEnabled(model is not None)
+        model, project = self.model, self.context.project
+        spec = next((m for m in project.action_models if m.name == self.model_name), None) if project else None
+        self.setEnabled(spec is not None)
+        self.body.setVisible(model is not None)  # never another model's views
+        if spec is not None:  # its settings may be edited while it is not built
+            with QSignalBlocker(self.components_spin), QSignalBlocker(self.no_return_spin), \
+                    QSignalBlocker(self.moves_body):
+                self.components_spin.setValue(spec.components)
+                self.no_return_spin.setValue(spec.no_return)
+                self.moves_body.setChecked(spec.moves_body)
         if model is None:
             built = self.context.built
-            why = built.skipped.get(self.model_name) if built is not None else None
-            self.title.setText(f"<b>{self.model_name}</b>: {why}" if why else f"No action model named {self.model_name!r}")
-            self.statement.setText("Right-click its red motions in the motion list ▸ Locate File…" if why else "")
+            why = (built.skipped.get(self.model_name) if built is not None else None) or ""
+            why = why.removeprefix("not built: ")
+            if spec is None:
+                self.title.setText(f"No action model named {self.model_name!r}")
+                self.statement.clear()
+            elif why:
+                self.title.setText(f"<b>{self.model_name}</b>: not built")
+                self.statement.setText(f"{why[:1].upper()}{why[1:]}. Right-click its red motions in the motion "
+                                       "list ▸ Locate File…")
+            else:
+                self.title.setText(f"<b>{self.model_name}</b>: not built yet")
+                self.statement.setText("The models build a moment after each edit; the status bar says why when "
+                                       "they cannot.")
             return
-        project = self.context.project
-        spec = project.action_model(self.model_name)
         clips = [project.motion(i) for i in spec.examples]
         self.title.setText(f"<b>{model.name}</b> — {len(model.examples)} examples, "
                            f"key pose at t = {model.t_key:.2f}, "
                            f"round trip ≤ {self.context.built.round_trip_mm[model.name]:.1f} mm")
         self.statement.setText(model.fingers_statement())
-        with QSignalBlocker(self.components_spin):
-            self.components_spin.setValue(spec.components)
-        with QSignalBlocker(self.moves_body):
-            self.moves_body.setChecked(spec.moves_body)
-        with QSignalBlocker(self.no_return_spin):
-            self.no_return_spin.setValue(spec.no_return)
         self._show_examples(model, clips)
         self.table.set_model(model, ACTION_DOFS, spec.assignment)
         self.preview.set_model(model.features, model.n_phi, lambda phi: model.key_pose(phi).global_positions,

@@ -127,7 +127,7 @@ class PoseModelTab(QWidget):
         self.status.setText(f"Built: {len(built.pose_examples)} poses → {pose.k} components, "
                             f"{100 * pose.pca.explained.sum():.1f} % of the variance{dropped}; "
                             f"round trip ≤ {built.round_trip_mm['pose model']:.1f} mm"
-                            + (f". {built.skipped['pose model'].capitalize()}" if "pose model" in built.skipped else ""))
+                            + (f". B{built.skipped['pose model'][1:]}" if "pose model" in built.skipped else ""))
         self.table.set_model(pose, POSE_DOFS, spec.assignment)
         self.preview.set_model(built.features, pose.k, lambda theta: pose.synthesize(theta).global_positions,
                                component_titles(pose))

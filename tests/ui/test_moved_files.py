@@ -42,12 +42,16 @@ def test_a_project_with_moved_files_opens_and_locate_finds_them(qtbot, window, m
     assert window.motion_panel.missing.text().startswith("9 motion file(s) not found")
     built = context.built
     assert sorted(built.skipped) == ["jab", "pose model", "straight"]
-    assert built.skipped["pose model"].startswith("built without 1 of its 18 example poses: file not found for guard_jab")
+    assert built.skipped["pose model"] == ("built without 1 of its 18 example poses: file not found: "
+                                           "motions/punch/dataset-1_punch_normal_001.bvh (guard_jab)")
     assert [a.name for a in built.actions] == [m.name for m in project.action_models if m.name not in built.skipped]
     assert window.build_label.text().endswith("11 action model(s); 2 not built (files not found)")
     window.tabs.setCurrentWidget(window.action_tab)
     window.action_tab.models.setCurrentRow(0)
-    assert "jab</b>: not built: file not found for jab_1 (motions/punch/" in window.action_tab.view.title.text()
+    view = window.action_tab.view
+    assert view.title.text() == "<b>jab</b>: not built" and not view.body.isVisible()
+    assert view.statement.text().startswith("File not found: motions/punch/dataset-1_punch_normal_001.bvh "
+                                            "(jab_1, jab_2, jab_3, jab_4). Right-click")
 
     chosen = moved.parent / "elsewhere" / "punch" / "dataset-1_punch_normal_002.bvh"  # straight's file
     monkeypatch.setattr(QFileDialog, "getOpenFileName", lambda *a, **k: (str(chosen), ""))
