@@ -91,18 +91,6 @@ def test_different_edits_of_one_motion_do_not_merge(project, stack):
     assert project.motion("jab_1").key_frame == 31
 
 
-def test_a_live_drag_is_pushed_once_with_the_value_at_the_press(project, stack):
-    """The view moves the mark through the mutator while dragging and pushes one command on release."""
-    pressed = project.motion("kick_1").key_frame
-    for frame in (61, 63, 70):
-        project.set_key_frame("kick_1", frame)
-    stack.push(commands.set_key_frame(project, "kick_1", 70, old=pressed))
-    stack.undo()
-    assert project.motion("kick_1").key_frame == pressed == 60
-    stack.redo()
-    assert project.motion("kick_1").key_frame == 70
-
-
 def test_clean_state_follows_undo_redo_and_save(project, stack):
     states = []
     stack.clean_changed.connect(states.append)

@@ -19,8 +19,6 @@ from .parts import ActionModelSpec, MotionClip
 from .project import Project
 from .values import describe
 
-_CURRENT = object()
-"""Default of ``old``: take the value the project has now."""
 
 
 class Command:
@@ -240,22 +238,22 @@ class UndoStack:
 # --- one factory per mutator ------------------------------------------------------------------
 
 
-def _set(text: str, apply: Callable[[Any], None], current: Any, new: Any, old: Any,
+def _set(text: str, apply: Callable[[Any], None], current: Any, new: Any,
          merge_id: Hashable | None = None) -> SetValue:
-    return SetValue(text, apply, current if old is _CURRENT else old, new, merge_id)
+    return SetValue(text, apply, current, new, merge_id)
 
 
 def set_skeleton(project: Project, path: str | None) -> Command:
-    return _set("Set skeleton", project.set_skeleton, project.character.skeleton, path, _CURRENT)
+    return _set("Set skeleton", project.set_skeleton, project.character.skeleton, path)
 
 
 def set_scale(project: Project, scale: str | float) -> Command:
-    return _set("Set scale", project.set_scale, project.character.scale, scale, _CURRENT)
+    return _set("Set scale", project.set_scale, project.character.scale, scale)
 
 
 def set_joint_role(project: Project, role: str, joint: str | None) -> Command:
     return _set(f"Set joint for {role}", lambda j: project.set_joint_role(role, j),
-                project.character.joint_roles.get(role), joint, _CURRENT)
+                project.character.joint_roles.get(role), joint)
 
 
 def add_motion(project: Project, clip: MotionClip, index: int | None = None) -> Command:
@@ -292,42 +290,42 @@ def rename_motion(project: Project, old: str, new: str) -> Command:
 
 def set_motion_path(project: Project, motion_id: str, path: str) -> Command:
     return _set(f"Set file of {motion_id}", lambda p: project.set_motion_path(motion_id, p),
-                project.motion(motion_id).path, path, _CURRENT)
+                project.motion(motion_id).path, path)
 
 
-def set_trim(project: Project, motion_id: str, start: int, stop: int, old: Any = _CURRENT) -> Command:
+def set_trim(project: Project, motion_id: str, start: int, stop: int) -> Command:
     return _set(f"Trim {motion_id}", lambda t: project.set_trim(motion_id, *t), project.motion(motion_id).trim,
-                (start, stop), old, ("trim", motion_id))
+                (start, stop), ("trim", motion_id))
 
 
-def set_key_frame(project: Project, motion_id: str, frame: int | None, old: Any = _CURRENT) -> Command:
+def set_key_frame(project: Project, motion_id: str, frame: int | None) -> Command:
     return _set(f"Set key frame of {motion_id}", lambda f: project.set_key_frame(motion_id, f),
-                project.motion(motion_id).key_frame, frame, old, ("key_frame", motion_id))
+                project.motion(motion_id).key_frame, frame, ("key_frame", motion_id))
 
 
 def set_motion_joint_role(project: Project, motion_id: str, role: str, joint: str | None) -> Command:
     return _set(f"Set joint for {role} in {motion_id}", lambda j: project.set_motion_joint_role(motion_id, role, j),
-                project.motion(motion_id).joint_roles.get(role), joint, _CURRENT)
+                project.motion(motion_id).joint_roles.get(role), joint)
 
 
 def set_base_foot(project: Project, motion_id: str, foot: str) -> Command:
     return _set(f"Set base foot of {motion_id}", lambda f: project.set_base_foot(motion_id, f),
-                project.motion(motion_id).base_foot, foot, _CURRENT)
+                project.motion(motion_id).base_foot, foot)
 
 
-def set_orientation(project: Project, motion_id: str, orientation: str | float, old: Any = _CURRENT) -> Command:
+def set_orientation(project: Project, motion_id: str, orientation: str | float) -> Command:
     return _set(f"Set orientation of {motion_id}", lambda o: project.set_orientation(motion_id, o),
-                project.motion(motion_id).orientation, orientation, old, ("orientation", motion_id))
+                project.motion(motion_id).orientation, orientation, ("orientation", motion_id))
 
 
 def set_label(project: Project, motion_id: str, label: str) -> Command:
     return _set(f"Label {motion_id}", lambda t: project.set_label(motion_id, t),
-                project.motion(motion_id).label, label, _CURRENT)
+                project.motion(motion_id).label, label)
 
 
 def set_notes(project: Project, motion_id: str, notes: str) -> Command:
     return _set(f"Edit notes of {motion_id}", lambda t: project.set_notes(motion_id, t),
-                project.motion(motion_id).notes, notes, _CURRENT)
+                project.motion(motion_id).notes, notes)
 
 
 def add_pose_example(project: Project, motion_id: str, frame: int, index: int | None = None) -> Command:
@@ -344,13 +342,13 @@ def remove_pose_example(project: Project, index: int) -> Command:
 
 
 def set_pose_k(project: Project, k: int) -> Command:
-    return _set("Set pose components", project.set_pose_k, project.pose_model.k, k, _CURRENT)
+    return _set("Set pose components", project.set_pose_k, project.pose_model.k, k)
 
 
 def set_assignment(project: Project, model: str | None, dof: str, component: int | None) -> Command:
     spec = project.pose_model if model is None else project.action_model(model)
     return _set(f"Assign {dof}", lambda c: project.set_assignment(model, dof, c), spec.assignment.get(dof),
-                component, _CURRENT)
+                component)
 
 
 def add_action_model(project: Project, spec: ActionModelSpec, index: int | None = None) -> Command:
@@ -372,37 +370,37 @@ def rename_action_model(project: Project, old: str, new: str) -> Command:
 
 def set_action_examples(project: Project, name: str, motion_ids: Iterable[str]) -> Command:
     return _set(f"Set examples of {name}", lambda ids: project.set_action_examples(name, ids),
-                project.action_model(name).examples, tuple(motion_ids), _CURRENT)
+                project.action_model(name).examples, tuple(motion_ids))
 
 
-def set_no_return(project: Project, name: str, time: float, old: Any = _CURRENT) -> Command:
+def set_no_return(project: Project, name: str, time: float) -> Command:
     return _set(f"Set time of no return of {name}", lambda t: project.set_no_return(name, t),
-                project.action_model(name).no_return, time, old, ("no_return", name))
+                project.action_model(name).no_return, time, ("no_return", name))
 
 
 def set_moves_body(project: Project, name: str, moves: bool) -> Command:
     return _set(f"Set moves body of {name}", lambda m: project.set_moves_body(name, m),
-                project.action_model(name).moves_body, moves, _CURRENT)
+                project.action_model(name).moves_body, moves)
 
 
-def set_selection_position(project: Project, name: str, x: float, y: float, old: Any = _CURRENT) -> Command:
+def set_selection_position(project: Project, name: str, x: float, y: float) -> Command:
     return _set(f"Move {name}", lambda p: project.set_selection_position(name, *p),
-                project.action_model(name).position, (x, y), old, ("selection", name))
+                project.action_model(name).position, (x, y), ("selection", name))
 
 
-def set_selection_radius(project: Project, name: str, radius: str | float, old: Any = _CURRENT) -> Command:
+def set_selection_radius(project: Project, name: str, radius: str | float) -> Command:
     return _set(f"Set radius of {name}", lambda r: project.set_selection_radius(name, r),
-                project.action_model(name).radius, radius, old, ("radius", name))
+                project.action_model(name).radius, radius, ("radius", name))
 
 
 def set_components(project: Project, name: str, count: int) -> Command:
     return _set(f"Set components of {name}", lambda n: project.set_components(name, n),
-                project.action_model(name).components, count, _CURRENT)
+                project.action_model(name).components, count)
 
 
-def set_setting(project: Project, key: str, value: Any, old: Any = _CURRENT) -> Command:
+def set_setting(project: Project, key: str, value: Any) -> Command:
     return _set(f"Set {key.replace('_', ' ')}", lambda v: project.set_setting(key, v),
-                getattr(project.performance, key, None), value, old, ("setting", key))
+                getattr(project.performance, key, None), value, ("setting", key))
 
 
 def add_take(project: Project, record: Mapping[str, Any]) -> Command:

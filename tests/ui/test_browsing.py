@@ -11,7 +11,7 @@ import pytest
 from gui_helpers import drag, pixel
 from PySide6.QtCore import Qt
 from PySide6.QtTest import QTest
-from window_helpers import DEMO, dialogs, open_built, settings_file, window  # noqa: F401
+from window_helpers import DEMO, dialogs, open_built, settings_file, show_active, window  # noqa: F401
 
 LEFT = Qt.MouseButton.LeftButton
 
@@ -43,10 +43,7 @@ def _hover(plot, xs, y) -> None:
 @pytest.mark.parametrize("seed", [9])
 def test_browsing_the_demo_writes_nothing(qtbot, window, demo_copy, seed):
     original = (demo_copy / "project.json").read_bytes()
-    window.resize(1500, 950)
-    window.show()
-    window.activateWindow()
-    qtbot.waitActive(window)  # so that its shortcuts (Ctrl+S) reach it
+    show_active(qtbot, window)
     assert open_built(qtbot, window, demo_copy)
     context, stack = window.context, window.context.undo.stack
     tree, timeline = window.motion_panel.tree, window.editor.timeline

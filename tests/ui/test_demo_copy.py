@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from PySide6.QtCore import Qt
 from PySide6.QtTest import QTest
-from window_helpers import DEMO, dialogs, settings_file, window  # noqa: F401
+from window_helpers import DEMO, dialogs, settings_file, show_active, window  # noqa: F401
 
 from studio.project import load_project
 from studio.project.demo_copy import COPY_NAME, SHIPPED, is_bundled_demo, user_copy
@@ -27,10 +27,7 @@ def demo():
 
 def test_the_demo_opens_as_a_copy_and_recording_and_saving_stay_there(qtbot, window, demo, user_data):
     before = _snapshot(demo)
-    window.resize(1400, 900)
-    window.show()
-    window.activateWindow()
-    qtbot.waitActive(window)
+    show_active(qtbot, window)
     assert window.open_project(demo)
     copy = user_data_folder() / COPY_NAME
     assert copy.is_relative_to(user_data)  # the test's XDG_DATA_HOME

@@ -9,7 +9,7 @@ from PySide6.QtCore import Qt
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import (QAbstractButton, QAbstractItemView, QAbstractSlider, QAbstractSpinBox, QComboBox,
                                QDialogButtonBox, QGraphicsView, QHeaderView, QLineEdit, QScrollBar, QTabBar, QWidget)
-from window_helpers import DEMO, dialogs, settings_file, window  # noqa: F401
+from window_helpers import DEMO, dialogs, settings_file, shown, window  # noqa: F401
 
 import studio
 from studio.bundled import readme, resource
@@ -36,15 +36,6 @@ def _inner(widget: QWidget) -> bool:
 def _without_tooltip(root: QWidget) -> list[str]:
     return [f"{type(w).__name__} {getattr(w, 'text', lambda: '')()!r}" for w in root.findChildren(QWidget)
             if isinstance(w, CONTROLS) and not _inner(w) and not w.toolTip()]
-
-
-@pytest.fixture
-def shown(qtbot, window, tmp_path):
-    window.resize(1400, 900)
-    window.show()
-    window.activateWindow()
-    qtbot.waitActive(window)
-    return window
 
 
 def test_the_help_menu_holds_the_readme_sections_and_f1_opens_the_editors(qtbot, shown):

@@ -11,7 +11,7 @@ from PySide6.QtCore import QEvent, QPointF, Qt
 from PySide6.QtGui import QDragEnterEvent, QDragMoveEvent, QDropEvent
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QAbstractItemView, QApplication
-from window_helpers import dialogs, folder, open_built, settings_file, window  # noqa: F401
+from window_helpers import dialogs, folder, open_built, settings_file, show_active, window  # noqa: F401
 
 from studio.model.selection import free_position
 from studio.ui.motion_tree import ACTION, POSE
@@ -21,10 +21,7 @@ CTRL = Qt.KeyboardModifier.ControlModifier
 
 @pytest.fixture
 def editing(qtbot, window, folder):
-    window.resize(1400, 900)
-    window.show()
-    window.activateWindow()
-    qtbot.waitActive(window)
+    show_active(qtbot, window)
     assert open_built(qtbot, window, folder)
     return window
 

@@ -11,7 +11,7 @@ from gui_helpers import choose, drag, window_click, window_key
 from PySide6.QtCore import QSettings, Qt
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QAbstractItemView, QLineEdit
-from window_helpers import dialogs, settings_file, window  # noqa: F401
+from window_helpers import dialogs, settings_file, show_active, window  # noqa: F401
 
 from studio.motion import bvh
 from studio.project import project_to_dict
@@ -72,10 +72,7 @@ def _set_marks(qtbot, window, motion_id, trim, key, foot):
 
 
 def test_new_project_to_exported_take_and_back(qtbot, window, dialogs, settings_file, data_dir, tmp_path):
-    window.resize(1500, 950)
-    window.show()
-    window.activateWindow()
-    qtbot.waitActive(window)
+    show_active(qtbot, window)
     context, stack = window.context, window.context.undo.stack
 
     # a new project, three walks imported (copied into its motions/)
@@ -168,8 +165,7 @@ def test_new_project_to_exported_take_and_back(qtbot, window, dialogs, settings_
     assert np.hypot(*(positions[-1] - positions[0])[[0, 2]]) > 0.3  # the next tool sees the walk too
 
     # save, close, reopen
-    window.activateWindow()  # no window manager here gives the focus back when the dialog closes
-    qtbot.waitActive(window)
+    show_active(qtbot, window)  # no window manager here gives the focus back when the dialog closes
     window_key(window, Qt.Key.Key_S, CTRL)
     assert not window.isWindowModified() and len(stack) > 10, (dialogs.errors, window.statusBar().currentMessage())
     saved, saved_bytes = project_to_dict(context.project), (folder / "project.json").read_bytes()
@@ -178,9 +174,7 @@ def test_new_project_to_exported_take_and_back(qtbot, window, dialogs, settings_
     assert not window.isVisible()
     again = MainWindow(QSettings(str(settings_file), QSettings.Format.IniFormat))
     qtbot.addWidget(again)
-    again.show()
-    again.activateWindow()
-    qtbot.waitActive(again)
+    show_active(qtbot, again)
     bar = again.menuBar()
     file_menu = next(a for a in bar.actions() if a.text() == "&File")
     _click(bar, bar.actionGeometry(file_menu).center())

@@ -79,3 +79,18 @@ def open_built(qtbot, window: MainWindow, path: Path) -> bool:
     opened = window.open_project(path)
     qtbot.waitUntil(lambda: not window.context.builder.building, timeout=30000)
     return opened
+
+
+def show_active(qtbot, window, size=(1500, 950)):
+    """Show ``window`` at ``size`` and make it the active window, so that its shortcuts reach it."""
+    window.resize(*size)
+    window.show()
+    window.activateWindow()
+    qtbot.waitActive(window)
+    return window
+
+
+@pytest.fixture
+def shown(qtbot, window) -> MainWindow:
+    """The main window, shown and active."""
+    return show_active(qtbot, window)
