@@ -1,9 +1,10 @@
 """Fuzz studio's readers: N mutated inputs per target, each checked by its oracle (tests/fuzzing/).
 
-    .venv/bin/python scripts/fuzz.py [all|bvh|project|leap|osc|controller ...] [--cases 10000] [--seed 0]
+    .venv/bin/python scripts/fuzz.py [all|bvh|project|files|leap|osc|controller ...] [--cases 10000] [--seed 0]
 
 Targets: `bvh` (mutated real BVH files: load, positions, save, read back), `project` (mutated
-project.json files: load, save, read back, build), `leap` and `osc` (mutated Leap WebSocket
+project.json files: load, save, read back, build), `files` (mutated controls files, hand streams
+and Leap recordings: read, or the reader's error naming the file), `leap` and `osc` (mutated Leap WebSocket
 messages and OSC datagrams between good frames, parsed, clocked and piped; then all of them
 streamed live to a started device over loopback, whose counts must equal the offline ones),
 `controller` (random steps with non-finite and extreme dt and controls). Case i uses
@@ -34,6 +35,7 @@ sys.path.insert(0, str(REPO / "tests"))
 from fuzzing import LOADED, REFUSED  # noqa: E402
 from fuzzing import bvh as fuzz_bvh  # noqa: E402
 from fuzzing import devices as fuzz_devices  # noqa: E402
+from fuzzing import files as fuzz_files  # noqa: E402
 from fuzzing import project as fuzz_project  # noqa: E402
 
 
@@ -61,6 +63,17 @@ def project_target(folder: Path):
     def case(rng):
         raw = fuzz_project.mutate(rng, rng.choice(bases))
         return raw, lambda: fuzz_project.check(raw, folder)
+
+    return case
+
+
+def files_target(folder: Path):
+    bases = fuzz_files.bases(DATA, folder)
+
+    def case(rng):
+        kind = rng.choice(fuzz_files.KINDS)
+        data = fuzz_files.mutate(rng, bases[kind])
+        return (kind, data), lambda: fuzz_files.check(kind, data, folder)
 
     return case
 
@@ -168,7 +181,7 @@ def main() -> int:
     parser.add_argument("--timeout", type=float, default=30.0, help="seconds a case may take")
     parser.add_argument("--keep", type=Path, default=Path("fuzz-failures"))
     args = parser.parse_args()
-    names = ["bvh", "project", "leap", "osc", "controller"] if args.targets == ["all"] else args.targets
+    names = ["bvh", "project", "files", "leap", "osc", "controller"] if args.targets == ["all"] else args.targets
     signal.signal(signal.SIGALRM, _alarm)
     failed = False
     print(f"{'target':<11}{'tried':>7}{'loaded':>8}{'typed errors':>14}{'anything else':>15}{'seconds':>9}"
@@ -177,7 +190,8 @@ def main() -> int:
         for name in names:
             folder = Path(tmp) / name
             folder.mkdir()
-            make = {"bvh": bvh_target, "project": project_target, "controller": controller_target}.get(name)
+            make = {"bvh": bvh_target, "project": project_target, "files": files_target,
+                    "controller": controller_target}.get(name)
             make_case = make(folder) if make else stream_target(name)
             r = run_target(name, make_case, args.cases, args.seed, args.timeout, args.keep)
             live = (f"  {r['live messages']} messages in {r['live seconds']:.1f} s, counts as offline: "

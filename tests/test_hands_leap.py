@@ -145,6 +145,6 @@ def test_a_file_that_is_no_recording_raises_clearly(tmp_path):
     (tmp_path / "a.json").write_text("{broken")
     (tmp_path / "b.json").write_text('{"metadata": {}}')
     (tmp_path / "c.json").write_text('{"frames": [["id", "timestamp"], [1, 2]]}')
-    for name, message in (("a", "not JSON"), ("b", "no list of frames"), ("c", "packed")):
+    for name, message in (("a", "not valid JSON"), ("b", "no list of frames"), ("c", "packed")):
         with pytest.raises(LeapFormatError, match=message):
             leap.read_recording(tmp_path / f"{name}.json")

@@ -14,7 +14,7 @@ from studio.project import ProjectError, load_project, save_project
 from studio.project.references import missing_motions
 from studio.project.atomic import STALE_SECONDS, atomic_write, remove_stale_temporaries
 from studio.project.autosave import load_autosave
-from studio.project.values import MAX_DEPTH
+from studio.json_reading import MAX_DEPTH
 
 from test_project_file import _edit, _v1_data, _write
 

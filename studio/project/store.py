@@ -1,11 +1,11 @@
 """project.json on disk: load through migration and validation, save atomically in a diff-friendly layout."""
 from __future__ import annotations
 
-import codecs
 import json
-import re
 from pathlib import Path
 from typing import Any
+
+from studio import json_reading
 
 from . import migrations
 from .atomic import atomic_write
@@ -13,11 +13,10 @@ from .errors import ProjectError
 from .parts import parse
 from .project import Project
 from .references import check_consistency, check_files
-from .values import MAX_DEPTH, check_nesting, read_integer
+from .values import check_nesting
 
 PROJECT_FILE = "project.json"
 _INLINE_WIDTH = 80
-_BRACKETS = re.compile(r'"(?:[^"\\]|\\.)*"|[\[\]{}]')  # strings (skipped) and brackets
 
 
 def project_file(path: str | Path) -> Path:
@@ -60,36 +59,16 @@ def read_project_file(file: Path) -> Project:
 
 
 def read_json(file: Path) -> Any:
-    """The JSON data of a UTF-8 file (a BOM is skipped), integers past MAX_DIGITS digits left as
-    `values.LongInteger`s; `ProjectError` for a file that cannot be read or decoded."""
+    """The JSON data of a UTF-8 file (`json_reading`: integers past 100 digits are LongIntegers,
+    which no checker accepts); `ProjectError` for a file that cannot be read or decoded."""
     try:
         raw = file.read_bytes()
     except OSError as error:
         raise ProjectError(f"cannot read: {error.strerror}") from None
     try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError as error:
-        line = raw.count(b"\n", 0, error.start) + 1
-        utf16 = raw.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE))
-        what = "UTF-16 text (save it as UTF-8)" if utf16 else f"UTF-8 text (byte {raw[error.start]:#04x})"
-        raise ProjectError(f"not {what} (line {line})") from None
-    try:
-        return json.loads(text, parse_int=read_integer)
-    except json.JSONDecodeError as error:
-        raise ProjectError(f"not valid JSON: {error.msg} (line {error.lineno}, column {error.colno})") from None
-    except RecursionError:
-        raise ProjectError(f"not readable: nested deeper than {MAX_DEPTH} lists and objects"
-                           f" (line {_line_too_deep(text)})") from None
-
-
-def _line_too_deep(text: str) -> int:
-    """The line where brackets outside strings first nest deeper than MAX_DEPTH."""
-    depth = 0
-    for match in _BRACKETS.finditer(text):
-        depth += {"[": 1, "{": 1, "]": -1, "}": -1}.get(match[0], 0)
-        if depth > MAX_DEPTH:
-            return text.count("\n", 0, match.start()) + 1
-    return 1
+        return json_reading.loads(json_reading.decode(raw))
+    except ValueError as error:
+        raise ProjectError(str(error)) from None
 
 
 def save_project(project: Project, path: str | Path | None = None) -> Path:

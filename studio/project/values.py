@@ -14,6 +14,7 @@ from datetime import datetime
 from pathlib import PurePosixPath, PureWindowsPath
 from typing import Any, NoReturn
 
+from studio.json_reading import MAX_DEPTH
 from studio.model.selection import BASES
 from studio.motion.roles import ROLES
 from studio.motion.units import KNOWN_UNITS
@@ -34,28 +35,6 @@ SELECTION_BASES = tuple(BASES)
 def sub(at: str, key: str) -> str:
     """The path of field ``key`` inside the object at ``at``."""
     return f"{at}.{key}" if at else key
-
-
-MAX_DIGITS = 100
-"""Digits of the longest integer a project file may hold (int() refuses past 4300 of them)."""
-MAX_DEPTH = 64
-"""Levels of the deepest nesting of lists and objects in a project file (its own fields nest 4)."""
-
-
-class LongInteger:
-    """An integer literal of more than MAX_DIGITS digits, as the JSON reader leaves it: no checker
-    accepts it, so the error names its field."""
-
-    def __init__(self, literal: str) -> None:
-        self.digits = len(literal.lstrip("-"))
-
-    def __repr__(self) -> str:
-        return f"a {self.digits}-digit integer"
-
-
-def read_integer(literal: str) -> int | LongInteger:
-    """``json.loads``'s ``parse_int``: the integer, or a LongInteger past MAX_DIGITS digits."""
-    return LongInteger(literal) if len(literal.lstrip("-")) > MAX_DIGITS else int(literal)
 
 
 def describe(value: Any) -> str:

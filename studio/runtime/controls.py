@@ -9,6 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
+from studio import json_reading
+
 
 def _vector(values, size: int | None = None) -> np.ndarray:
     array = np.asarray(values, dtype=float)
@@ -117,12 +119,12 @@ def read_controls_jsonl(
     """
     path = Path(path)
     rows: list[tuple[int, dict]] = []
-    with path.open(encoding="utf-8") as handle:
-        for number, line in enumerate(handle, start=1):
-            if not line.strip():
+    with path.open("rb") as handle:
+        for number, raw in enumerate(handle, start=1):
+            if not raw.strip():
                 continue
             try:
-                row = json.loads(line)
+                row = json_reading.loads(raw.decode("utf-8"))  # UnicodeDecodeError: a ValueError
                 if not isinstance(row, dict):
                     raise ValueError("a line must be a JSON object")
                 unknown = set(row) - _KEYS
@@ -130,6 +132,9 @@ def read_controls_jsonl(
                     raise ValueError(f"unknown keys {sorted(unknown)}")
                 if "dt" not in row:
                     raise ValueError("missing dt")
+                for key in ("theta", "phi"):
+                    if not isinstance(row.get(key, []), list):
+                        raise ValueError(f"{key} must be a list")
             except ValueError as error:
                 raise ValueError(f"{path}:{number}: {error}") from None
             rows.append((number, row))

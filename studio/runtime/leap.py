@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from studio import json_reading
 from studio.runtime.hands import JOINTS, SIDES, HandFrame, HandState
 
 _JOINT_KEYS = tuple(f"{joint}Position" for joint in JOINTS)
@@ -152,15 +153,17 @@ def read_recording(path: str | Path) -> tuple[list[HandFrame], ParseStats]:
     """
     path = Path(path)
     stats = ParseStats()
-    if path.suffix == ".jsonl":
-        with path.open(encoding="utf-8") as handle:
+    if path.suffix == ".jsonl":  # each line a message, bytes as they came (a bad one is counted)
+        with path.open("rb") as handle:
             frames = [parse_message(line, stats) for line in handle if line.strip()]
         return [f for f in frames if f is not None], stats
-    text = _decode_lz(path) if path.suffix == ".lz" else path.read_text(encoding="utf-8")
     try:
-        document = json.loads(text)
+        text = _decode_lz(path) if path.suffix == ".lz" else json_reading.decode(path.read_bytes())
+        document = json_reading.loads(text)
     except ValueError as error:
-        raise LeapFormatError(f"{path}: not JSON ({error})") from None
+        if isinstance(error, LeapFormatError):
+            raise
+        raise LeapFormatError(f"{path}: {error}") from None
     objects = document.get("frames") if isinstance(document, dict) else document
     if not isinstance(objects, list):
         raise LeapFormatError(f"{path}: no list of frames")

@@ -22,12 +22,14 @@ keeps the recorded timestamp. Inject `clock` for deterministic tests.
 from __future__ import annotations
 
 import json
+import math
 import time
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
 import numpy as np
 
+from studio import json_reading
 from studio.runtime.devices.base import Clock, Device, State
 from studio.runtime.hands import SIDES, HandFrame, HandState
 from studio.runtime.leap import ParseStats, read_recording
@@ -74,10 +76,10 @@ def write_hand_stream(path: str | Path, frames: Iterable[HandFrame]) -> int:
 
 
 def _is_hand_stream(path: Path) -> bool:
-    with path.open(encoding="utf-8", errors="replace") as handle:
+    with path.open("rb") as handle:
         first = handle.readline()
     try:
-        return json.loads(first) == HEADER
+        return json_reading.loads(first.decode("utf-8")) == HEADER
     except ValueError:
         return False
 
@@ -88,16 +90,18 @@ def read_hand_stream(path: str | Path) -> list[HandFrame]:
     if not _is_hand_stream(path):
         raise HandStreamError(f"{path}:1: not a studio hand stream (expected header {HEADER})")
     frames = []
-    with path.open(encoding="utf-8") as handle:
+    with path.open("rb") as handle:
         next(handle)
         for number, line in enumerate(handle, start=2):
             if not line.strip():
                 continue
             try:
-                data = json.loads(line)
+                data = json_reading.loads(line.decode("utf-8"))  # UnicodeDecodeError: a ValueError
                 if not isinstance(data, dict) or set(data) - {"t", *SIDES}:
                     raise ValueError("a frame must be an object with t, left, right")
                 frame = HandFrame(float(data["t"]), *(_hand_from_dict(data.get(s)) for s in SIDES))
+                if not math.isfinite(frame.timestamp):
+                    raise ValueError(f"t must be a finite number, found {data['t']!r}")
             except (ValueError, TypeError, KeyError) as error:
                 raise HandStreamError(f"{path}:{number}: {error}") from None
             if frames and frame.timestamp < frames[-1].timestamp:
