@@ -39,9 +39,10 @@ def build(project: Path, as_json: bool = False) -> int:
               + (f", {model['dropped']} component(s) without variance dropped" if model["dropped"] else ""))
         if "fingers" in model:
             print(f"  {model['fingers']}")
-        print(f"  {'pc':>3} {'var %':>7} {'hand DOF':<13} {'w_min':>8} {'w_max':>8} {'|dC| m':>7} {'joint m':>7}")
+        print(f"  {'':>3} {'var %':>7} {'hand DOF':<13} {'w_min':>8} {'w_max':>8} {'|dC| m':>7} {'joint m':>7}")
         for c in model["components"]:
-            print(f"  {c['component']:>3} {100 * c['explained_variance']:>7.2f} {c['hand_dof'] or '-':<13} "
+            pc = f"PC{c['component'] + 1}"  # numbered from 1, as in the GUI's tables
+            print(f"  {pc:>3} {100 * c['explained_variance']:>7.2f} {c['hand_dof'] or '-':<13} "
                   f"{c['w_min']:>8.3f} {c['w_max']:>8.3f} {c['com_shift_m']:>7.3f} {c['max_joint_shift_m']:>7.3f}")
     for name, why in report["skipped"].items():
         print(f"studio build: {name}: {why}", file=sys.stderr)
@@ -49,15 +50,17 @@ def build(project: Path, as_json: bool = False) -> int:
 
 
 def _is_controls_file(path: Path) -> bool:
+    """A .jsonl whose first non-blank line is a JSON object with "dt" (a hand stream starts with its header)."""
     if path.suffix != ".jsonl":
         return False
-    with path.open(encoding="utf-8") as f:
+    with path.open("rb") as f:  # bytes: a line that is not UTF-8 is left to the stream reader, which names it
         for line in f:
             if line.strip():
                 try:
-                    return "dt" in json.loads(line)
+                    first = json.loads(line)
                 except ValueError:
                     return False
+                return isinstance(first, dict) and "dt" in first
     return False
 
 
@@ -86,6 +89,8 @@ def perform(project: Path, stream: Path, output: Path | None, report: bool, vmc:
     on the character's skeleton or on the `target` rig's (a BVH file), and stream it live to a VMC
     receiver at HOST:PORT."""
     try:
+        if output is not None and not output.parent.is_dir():  # before the performance, not after it
+            raise ValueError(f"{output}: the folder {output.parent} does not exist")
         address = None if vmc is None else parse_address(vmc)
         rig = None if target is None else target_rig(target)
         built = _load_built(project)
@@ -95,6 +100,9 @@ def perform(project: Path, stream: Path, output: Path | None, report: bool, vmc:
             stats = None
         else:
             frames, stats = load_stream(stream)
+            if not frames:
+                raise ValueError(f"{stream}: no hand frames in it ({stats.malformed} of {stats.messages} "
+                                 "message(s) malformed)")
             take = perform_hands(controller, frames, built.hand_driver(controller))
         if output is not None:
             motion = take.to_motion(built.character, fps or built.capture_fps)
@@ -102,11 +110,21 @@ def perform(project: Path, stream: Path, output: Path | None, report: bool, vmc:
         if address is not None:
             _stream(take, controller, address)
     except (ValueError, OSError, DeviceUnavailable) as error:
-        print(f"studio perform: {error}", file=sys.stderr)
+        print(f"studio perform: {_message(error)}", file=sys.stderr)
         return 1
+    if not (report or output or address):
+        print(f"studio perform: performed {len(take.steps)} step(s), {take.duration:.2f} s; nothing written "
+              "(give --output take.bvh, --report or --vmc)", file=sys.stderr)
     if report:
         result = take.report()
         if stats is not None:
             result["input"] = {k: v for k, v in vars(stats).items()}
         print(json.dumps(result, indent=2))
     return 0
+
+
+def _message(error: Exception) -> str:
+    """An error in one line: an OSError as `file: reason` (not Python's "[Errno 2] ..." form)."""
+    if isinstance(error, OSError) and error.filename is not None and error.strerror:
+        return f"{error.filename}: {error.strerror}"
+    return str(error)

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -63,12 +64,12 @@ def _parser() -> argparse.ArgumentParser:
     gui.add_argument("project", nargs="?", type=Path, help="a project folder (default: the bundled demo)")
     gui.set_defaults(func=_gui)
     inspect = sub.add_parser("inspect", help="joints, frames, height in metres and joint roles of a BVH file")
-    inspect.add_argument("file", type=Path)
+    inspect.add_argument("file", type=Path, metavar="FILE.bvh", help="a BVH motion file")
     inspect.add_argument("--json", action="store_true", help="print JSON instead of text")
     inspect.set_defaults(func=_inspect)
     propose = sub.add_parser("propose", help="propose the examples, key poses, base feet, orientations and "
                              "time of no return of motion files")
-    propose.add_argument("files", nargs="+", type=Path, metavar="FILE.bvh")
+    propose.add_argument("files", nargs="+", type=Path, metavar="FILE.bvh", help="BVH motion files")
     propose.add_argument("--json", action="store_true", help="print JSON instead of text")
     propose.set_defaults(func=_propose)
     build = sub.add_parser("build", help="build every model of a project and report on it")
@@ -76,7 +77,7 @@ def _parser() -> argparse.ArgumentParser:
     build.add_argument("--json", action="store_true", help="print JSON instead of text")
     build.set_defaults(func=_build)
     perform = sub.add_parser("perform", help="re-perform a recorded hand stream or a controls file")
-    perform.add_argument("project", type=Path)
+    perform.add_argument("project", type=Path, help="a project folder")
     perform.add_argument("--input", type=Path, required=True, help="a hand stream (Leap recording .json/.json.lz/.jsonl, "
                          "or a take's .hands.jsonl) or a controls file (JSON Lines with dt, theta, phi, t, s, execute)")
     perform.add_argument("--output", type=Path, help="write the take as BVH on the character's skeleton")
@@ -101,4 +102,8 @@ def main(argv: list[str] | None = None) -> int:
     if not argv or (argv[0] not in commands and not argv[0].startswith("-")):
         argv.insert(0, "gui")
     args = parser.parse_args(argv)
-    return args.func(args)
+    try:
+        return args.func(args)
+    except BrokenPipeError:  # stdout closed early (`studio inspect FILE | head`): stop quietly
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # Python's own flush at exit fails too
+        return 1

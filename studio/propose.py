@@ -63,7 +63,8 @@ def run(paths: list[Path], as_json: bool = False) -> int:
         try:
             info = report(path, proposal_of(path))
         except (bvh.BVHError, RoleError, OSError) as error:
-            print(f"studio propose: {path}: {error}", file=sys.stderr)
+            where = "" if isinstance(error, bvh.BVHError) else f"{path}: "  # a BVHError names its file
+            print(f"studio propose: {where}{error}", file=sys.stderr)
             failed = True
             continue
         reports.append(info)

@@ -39,8 +39,15 @@ def project_to_dict(project: Project) -> dict[str, Any]:
 
 
 def load_project(path: str | Path) -> Project:
-    """Read a project folder (or its project.json). Raises `ProjectError` naming the file and field."""
-    return read_project_file(project_file(path))
+    """Read a project folder (or its project.json). Raises `ProjectError` naming the file and field,
+    or saying that `path` is no project folder (a file, or a folder without project.json)."""
+    file = project_file(path)
+    if file.name == PROJECT_FILE and not file.exists():
+        if file.parent.is_file():
+            raise ProjectError(f"{file.parent}: a file, not a project folder (a folder with a {PROJECT_FILE})")
+        if file.parent.is_dir():
+            raise ProjectError(f"{file.parent}: not a studio project folder (it has no {PROJECT_FILE})")
+    return read_project_file(file)
 
 
 def read_project_file(file: Path) -> Project:
