@@ -12,6 +12,7 @@ from studio.runtime.controls import read_controls_jsonl
 from studio.runtime.devices.replay import load_stream
 from studio.runtime.devices.base import DeviceUnavailable
 from studio.runtime.performer import perform_controls, perform_hands
+from studio.runtime.take_quality import measure
 from studio.runtime.vmc import VmcSender, parse_address, play, rig_for
 
 
@@ -104,8 +105,8 @@ def perform(project: Path, stream: Path, output: Path | None, report: bool, vmc:
                 raise ValueError(f"{stream}: no hand frames in it ({stats.malformed} of {stats.messages} "
                                  "message(s) malformed)")
             take = perform_hands(controller, frames, built.hand_driver(controller))
+        motion = take.to_motion(built.character, fps or built.capture_fps) if output or report else None
         if output is not None:
-            motion = take.to_motion(built.character, fps or built.capture_fps)
             bvh.save(motion if rig is None else retarget_take(motion, built.character, rig), output)
         if address is not None:
             _stream(take, controller, address)
@@ -117,6 +118,9 @@ def perform(project: Path, stream: Path, output: Path | None, report: bool, vmc:
               "(give --output take.bvh, --report or --vmc)", file=sys.stderr)
     if report:
         result = take.report()
+        if len(take):
+            result["quality"] = {key: round(value, 4) if isinstance(value, float) else value
+                                 for key, value in measure(take, motion, built.character, built.features).items()}
         if stats is not None:
             result["input"] = {k: v for k, v in vars(stats).items()}
         print(json.dumps(result, indent=2))

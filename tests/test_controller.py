@@ -5,6 +5,7 @@ import pytest
 from studio.model.character import yaw_matrix
 from studio.runtime.controller import ActionState
 from studio.runtime.controls import Controls
+from studio.runtime.foot_lock import MAX_STRETCH_M
 
 DT = 1 / 60
 JAB, WALK, TURN = (-0.5, 0.0), (0.5, 0.0), (0.5, 0.8)
@@ -49,8 +50,12 @@ def test_forward_then_back_before_no_return_reverses_to_idle(controller, small_b
     times = [o.t for o in back]
     assert all(b <= a for a, b in zip(times, times[1:]))  # it reverses
     assert back[-1].state is ActionState.IDLE and back[-1].t == 0.0
-    average = small_built.pose.synthesize(np.zeros(k)).global_positions
-    assert np.array_equal(back[-1].global_positions, average)
+    average = small_built.pose.synthesize(np.zeros(k))
+    legs = {j for side in "lr" for j in small_built.character.roles.leg(side) if j is not None}
+    upper = [j for j in range(len(average.global_positions)) if j not in legs]
+    np.testing.assert_allclose(back[-1].global_positions[upper], average.global_positions[upper], atol=1e-9)
+    feet = small_built.features.ankles  # planted where the jab set them down, not slid back under the pose
+    np.testing.assert_allclose(back[-1].global_positions[feet], controller.feet.heel_pin, atol=1e-9)
 
 
 def test_past_no_return_the_action_completes_when_pulled_back(controller, small_built):
@@ -95,10 +100,12 @@ def test_walking_three_times_moves_three_example_displacements_forward(controlle
     np.testing.assert_allclose(last.position, position, atol=1e-9)
     assert 3.5 < last.position[2] < 4.8  # three strides of ~1.2-1.5 m toward +Z
     assert abs(last.position[0]) < 0.3
-    # the pose stands where the walk ended: the pose-control pelvis right above the last one
+    # the pose stands where the walk ended: the pose-control pelvis right above the last one, moved
+    # a little where the legs have to reach the feet the walk set down
     pelvis = last.global_positions[small_built.features.pelvis]
     average = small_built.pose.synthesize(np.zeros(k), last.position, last.yaw).global_positions
-    assert np.linalg.norm((pelvis - average[small_built.features.pelvis])[[0, 2]]) < 1e-9
+    np.testing.assert_allclose(controller.output, small_built.pose.feature(np.zeros(k)), atol=1e-12)
+    assert np.linalg.norm(pelvis - average[small_built.features.pelvis]) < MAX_STRETCH_M
 
 
 def test_turning_changes_the_heading_by_the_examples_turn(controller, small_built):
@@ -172,4 +179,6 @@ def test_the_key_pose_preview_is_where_the_action_reaches_its_key_pose(small_bui
     outputs = run(controller, k, 200, s=JAB)
     at_key = min(outputs, key=lambda o: abs(o.t - jab.t_key))
     assert abs(at_key.t - jab.t_key) < 0.02 and at_key.blend == 1.0
-    assert np.linalg.norm(at_key.global_positions - preview, axis=-1).max() < 0.05  # within a step of it
+    legs = {j for side in "lr" for j in small_built.character.roles.leg(side) if j is not None}
+    upper = [j for j in range(len(preview)) if j not in legs]  # the legs stand where the feet are planted
+    assert np.linalg.norm(at_key.global_positions[upper] - preview[upper], axis=-1).max() < 0.05  # within a step

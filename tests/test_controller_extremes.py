@@ -16,14 +16,15 @@ ODD = [np.nan, np.inf, -np.inf, 1e308, -1e308, 1e-320, 0.0, -0.0]
 
 
 def _state(controller):
-    return (controller.state, controller.tau, controller.blend, controller.elapsed, controller.yaw,
+    return (controller.state, controller.tau, controller.blend, controller.yaw,
             controller.position.tolist(), None if controller.output is None else controller.output.tolist())
 
 
 def _finite(controller):
-    numbers = [controller.tau, controller.blend, controller.blend_at_end, controller.elapsed, controller.yaw,
-               *controller.position, *controller.offset]
-    arrays = [a for a in (controller.output, controller.snapshot, controller.source) if a is not None]
+    numbers = [controller.tau, controller.blend, controller.yaw, *controller.position, *controller.offset]
+    feet = controller.feet  # its pins are NaN where nothing is pinned, by design
+    arrays = [a for a in (controller.output, controller.snapshot, controller.source, controller.shown,
+                          feet.shift, feet.turn, feet.pelvis) if a is not None]
     return np.isfinite(numbers).all() and all(np.isfinite(a).all() for a in arrays)
 
 

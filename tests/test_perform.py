@@ -71,6 +71,8 @@ def test_a_real_recording_drives_perform_end_to_end(small_project, data_dir, tmp
     assert report["steps"] == 403 and report["input"]["frames"] == 403 and report["input"]["malformed"] == 0
     motion = bvh.load(out)  # the recording's 403 frames at ~108 Hz, written at the project's 30 fps
     duration = report["duration_s"]
+    quality = report["quality"]  # the take as Blender will see it
+    assert quality["duration_error_frames"] <= 0.5 and quality["ik_miss_mm"] <= 1.0 and quality["slide_cm"] <= 1.0
     assert motion.frame_time == pytest.approx(1 / 30, abs=1e-9)
     assert abs((motion.num_frames - 1) / 30 - duration) <= 0.5 / 30 and 3.6 < duration < 3.8
     out60 = tmp_path / "claps60.bvh"

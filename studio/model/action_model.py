@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -19,7 +20,8 @@ class ActionExample:
 
     features: (T, D) feature vectors of the trimmed frames; key: index of the primary key pose
     in them; frame_time: seconds per frame; start/end: (3,) the body's ground position (the
-    pelvis projected) at the first and last frame, and turn: the heading change over it (rad).
+    pelvis projected) at the first and last frame, and turn: the heading change over it (rad);
+    contacts: (T, 4) which heels and toes are planted (model.contacts.CONTACT_POINTS).
     """
 
     features: np.ndarray
@@ -28,6 +30,7 @@ class ActionExample:
     start: np.ndarray
     end: np.ndarray
     turn: float
+    contacts: np.ndarray
 
     @property
     def duration(self) -> float:
@@ -56,7 +59,9 @@ class ActionModel:
     """φ (n',) in [-1, 1] shapes the key pose; t in [0, 1] is the action's normalised time.
 
     `blend_matrix` is the pseudo-inverse of [W; 1ᵀ] ((n'+1) × m), computed once, so that
-    x = A⁺ [w; 1] are affine example weights (they sum to 1; METHOD §6 [ours])."""
+    x = A⁺ [w; 1] are affine example weights (they sum to 1; METHOD §6 [ours]). `top_speed`: the
+    fastest any joint of its examples moves (m/s), the measure of how fast a blend into or out of
+    it may move one."""
 
     name: str
     features: FeatureSpace
@@ -68,6 +73,7 @@ class ActionModel:
     assignment: Assignment
     no_return: float
     moves_body: bool
+    top_speed: float
     continuity: np.ndarray | None = None  # (n',) |cos| with the previous build's components (continuity.py)
     carried: bool = False  # it differs from a build without that anchor
 
@@ -132,6 +138,13 @@ class ActionModel:
         return sum(x_i * _sample(e.features, warp(t, self.t_key, e.key, len(e.features)))
                    for x_i, e in zip(x, self.examples))
 
+    def contacts_at(self, phi: np.ndarray, t: float) -> np.ndarray:
+        """(4,) the examples' contacts at normalised time t blended as Eq. 5 blends their poses
+        (Σ_i x_i c_i(t), c_i in {0, 1}): a point is planted where this is at least 1/2."""
+        x = self.blend(phi)
+        return sum(x_i * _sample(e.contacts.astype(float), warp(t, self.t_key, e.key, len(e.features)))
+                   for x_i, e in zip(x, self.examples))
+
     def pose_at(self, phi: np.ndarray, t: float, position=(0.0, 0.0, 0.0), yaw: float = 0.0) -> Pose:
         return self.features.decode(self.feature_at(phi, t), position, yaw)
 
@@ -140,8 +153,17 @@ class ActionModel:
         return self.pose_at(phi, self.t_key, position, yaw)
 
     def duration(self, phi: np.ndarray) -> float:
-        """Seconds the blended action lasts at its recorded speed."""
-        return float(np.dot(self.blend(phi), [e.duration for e in self.examples]))
+        """Seconds the blended action lasts at its recorded speed [ours]: the blend of its
+        examples' durations (Σ_i x_i d_i), no shorter than the shortest of them, and long enough
+        that no joint moves faster than the examples' fastest (`top_speed`: a φ that extrapolates
+        swings a limb further, so in no less time). Computed once per φ to DURATION_STEP."""
+        cell = np.round(np.asarray(phi, dtype=float)[: self.n_phi] / DURATION_STEP).astype(int)
+        return _duration(self, tuple(cell.tolist()))
+
+    def recorded_duration(self, phi: np.ndarray) -> float:
+        """Σ_i x_i d_i, within the examples' shortest and longest durations."""
+        durations = [e.duration for e in self.examples]
+        return float(np.clip(np.dot(self.blend(phi), durations), min(durations), max(durations)))
 
     def displacement(self, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
         """Blended (start (3,), end (3,), turn) of the body over the action, in its local frame."""
@@ -154,6 +176,22 @@ class ActionModel:
 def _listed(words: tuple[str, ...]) -> str:
     """'a', 'a and b', 'a, b and c'."""
     return " and ".join([", ".join(words[:-1]), words[-1]]) if len(words) > 1 else words[0]
+
+
+DURATION_STEP = 0.05
+
+
+@lru_cache(maxsize=4096)
+def _duration(model: ActionModel, cell: tuple[int, ...]) -> float:
+    """ActionModel.duration at φ = cell · DURATION_STEP: its recorded duration, stretched so that
+    the fastest joint (sampled at three times the examples' densest frame rate) moves at most top_speed."""
+    phi = np.array(cell, dtype=float) * DURATION_STEP
+    recorded = model.recorded_duration(phi)
+    samples = 3 * max(len(e.features) for e in model.examples)  # finer than any example: the peak is not missed
+    positions = model.features.decode(model.feature_at(phi, np.linspace(0.0, 1.0, samples))).global_positions
+    body = [j for j in range(positions.shape[1]) if j not in model.features.ancestors]
+    per_unit_time = np.linalg.norm(np.diff(positions[:, body], axis=0), axis=-1).max() * (samples - 1)
+    return max(recorded, per_unit_time / model.top_speed)
 
 
 def build_action_model(
@@ -179,5 +217,14 @@ def build_action_model(
     fresh = assign(shifts * kept.flips[:, None], (), ACTION_DOFS, overrides)
     return ActionModel(
         name, features, tuple(examples), t_key, pca, np.linalg.pinv(augmented), shifts,
-        assignment, float(no_return), moves_body, kept.cos, kept.differs(assignment, fresh),
+        assignment, float(no_return), moves_body, top_speed(features, examples), kept.cos,
+        kept.differs(assignment, fresh),
     )
+
+
+def top_speed(features: FeatureSpace, examples: list[ActionExample]) -> float:
+    """The fastest joint speed (m/s) of the decoded examples, the joints above the pelvis aside."""
+    body = [j for j in range(features.character.skeleton.num_joints) if j not in features.ancestors]
+    speeds = [np.linalg.norm(np.diff(features.decode(e.features).global_positions[:, body], axis=0), axis=-1).max()
+              / e.frame_time for e in examples]
+    return float(max(speeds))

@@ -50,7 +50,8 @@ def yaw_matrix(yaw: float | np.ndarray) -> np.ndarray:
     """Rotation about +Y by `yaw` radians: (3, 3), or (N, 3, 3) for an array (0 = facing +Z)."""
     if np.ndim(yaw) == 0:
         return _yaw_matrix(float(yaw)).copy()
-    return Rotation.from_euler("Y", np.atleast_1d(yaw)).as_matrix().reshape(np.shape(yaw) + (3, 3))
+    angles = np.reshape(yaw, (-1, 1))
+    return Rotation.from_euler("Y", angles).as_matrix().reshape(np.shape(yaw) + (3, 3))
 
 
 @lru_cache(maxsize=64)

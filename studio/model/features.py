@@ -9,6 +9,10 @@ Rotations are Euler angles (intrinsic YZX: the middle axis is roll, which bodies
 90°) of the deviation from one reference rotation per joint for the whole project, the joint's
 mean over the poses the space is fitted to (the build fits it to the pose model's examples): R = R_ref · Δ for joint rotations, R = Δ · R_ref for the pelvis and feet
 (so their Δ axes are the frame's x, y, z). Angles stay small and far from gimbal lock.
+
+The joints above the pelvis (a ground node such as Bandai's joint_Root) are decoded under the
+pelvis on the ground, turned to the body's heading, so that they follow the body continuously as
+the captures that move it do, never jumping when the character's coordinates advance.
 """
 from __future__ import annotations
 
@@ -18,7 +22,8 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from .character import Character, yaw_matrix
-from .legs import _unit, aim_rotation, bone_frame, solve_knee, swivel_angle
+from .contacts import floor_heights
+from .legs import _unit, aim_rotation, bone_frame, reach_shift, solve_knee, swivel_angle
 
 EULER = "YZX"
 SIDES = ("l", "r")
@@ -83,6 +88,14 @@ class FeatureSpace:
         self.leg_frames = [bone_frame(offsets[joints], np.array([self.knee_forward[s][i] for s in SIDES]))[0]
                            for i, joints in enumerate((self.knees, self.ankles))]
         self.ref_ankles = np.stack([self.ref_ankle[s] for s in SIDES])
+        self.hip_chains = [self._path(self.pelvis, hip) + [hip] for hip in self.hips]
+        self.leg_reach = self.lengths.sum(axis=1)  # (2,) the longest hip-ankle distance
+        toes = [roles.leg(s)[3] for s in SIDES]
+        self.contact_joints = np.array([j for s, toe in zip(SIDES, toes)
+                                        for j in (self.legs[s][2], self.legs[s][2] if toe is None else toe)])
+        self.toe_offsets = np.array([np.zeros(3) if toe is None else self._below(self.legs[s][2], toe)
+                                     for s, toe in zip(SIDES, toes)])  # (2, 3) in the ankle's frame
+        self.floor = floor_heights(positions[:, self.contact_joints])  # (4,) heel, toe per side
         below = [j for j in self.generic if set(self._path(-1, j)) & leg_joints]  # after the leg IK
         self.above_legs = self._levels([j for j in self.generic if j not in below])
         self.below_legs = self._levels(below)
@@ -108,6 +121,14 @@ class FeatureSpace:
             path.append(j)
             j = int(self.character.skeleton.parents[j])
         return path[::-1]
+
+    def _below(self, top: int, joint: int) -> np.ndarray:
+        """(3,) `joint`'s position in `top`'s frame, through the rest rotations between them."""
+        offsets, rotation, v = self.character.rest_translations, np.eye(3), np.zeros(3)
+        for j in self._path(top, joint) + [joint]:
+            v = v + rotation @ offsets[j]
+            rotation = rotation @ self.rest_local[j]
+        return v
 
     def _knee_forward(self, side: str, positions: np.ndarray, world: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The knee's forward direction in the thigh's and in the shin's frame (unit, ⟂ bone)."""
@@ -172,11 +193,14 @@ class FeatureSpace:
         positions = np.zeros((n, skeleton.num_joints, 3))
         world = np.zeros((n, skeleton.num_joints, 3, 3))
 
-        for j in self.ancestors:  # above the pelvis: rest offsets, no rotation
-            p = parents[j]
-            positions[:, j] = offsets[j] if p < 0 else positions[:, p] + offsets[j]
-            world[:, j] = np.eye(3)
-            local[:, j] = np.eye(3)
+        if self.ancestors:  # the ground node follows the body: under the pelvis, turned with it
+            heading = yaw_matrix(self.heading(deltas[:, 0]))
+            for j in self.ancestors:
+                p = parents[j]
+                base = f[:, 0:3] * [1.0, 0.0, 1.0] if p < 0 else positions[:, p]
+                positions[:, j] = base + heading @ offsets[j]
+                world[:, j] = heading
+                local[:, j] = heading if p < 0 else np.eye(3)
         pelvis_rot = deltas[:, 0] @ self.ref_pelvis
         positions[:, self.pelvis] = f[:, 0:3]
         world[:, self.pelvis] = pelvis_rot
@@ -189,6 +213,13 @@ class FeatureSpace:
         world, positions = self._place(world, positions, position, yaw)
         pose = Pose(positions, world, local)
         return pose[0] if single else pose
+
+    @staticmethod
+    def heading(pelvis_deltas: np.ndarray) -> np.ndarray:
+        """(N,) the body's heading (radians about +Y, 0 = +z) from the pelvis rotations (N, 3, 3)
+        relative to its reference: forward = the hip line × up, so a bow or a lean keeps it."""
+        hip_line = pelvis_deltas[:, :, 0]
+        return np.arctan2(-hip_line[:, 2], hip_line[:, 0])
 
     def _chain(self, levels, positions, world, local) -> None:
         """Forward kinematics of joint groups (from `_levels`) from their parents' world transforms."""
@@ -223,6 +254,53 @@ class FeatureSpace:
         positions[:, ankles] = positions[:, knees] + np.einsum("nkab,kb->nka", world[:, knees], offsets[ankles])
         for child, par in ((hips, parents), (knees, hips), (ankles, knees)):
             local[:, child] = world[:, par].swapaxes(-1, -2) @ world[:, child]
+
+    # ------------------------------------------------------------------ feet and reach
+    def feet(self, f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Ankle positions (N, 2, 3) and foot (ankle) rotations (N, 2, 3, 3) of feature vectors
+        (N, D), in their frame."""
+        rotations = _from_euler(np.stack([f[:, 9:12], f[:, 15:18]], axis=1)) @ self.ref_ankles
+        return np.stack([f[:, 6:9], f[:, 12:15]], axis=1), rotations
+
+    def with_feet(self, f: np.ndarray, ankles: np.ndarray, rotations: np.ndarray) -> np.ndarray:
+        """Feature vectors (N, D) with the feet (as `feet` gives them) replaced."""
+        f = np.array(f, dtype=float)
+        f[:, 6:9], f[:, 12:15] = ankles[:, 0], ankles[:, 1]
+        euler = _to_euler(rotations @ np.swapaxes(self.ref_ankles, -1, -2))
+        f[:, 9:12], f[:, 15:18] = euler[:, 0], euler[:, 1]
+        return f
+
+    def contact_points(self, f: np.ndarray) -> np.ndarray:
+        """(N, 4, 3) heel and toe of each foot (model.contacts.CONTACT_POINTS) of feature vectors (N, D)."""
+        ankles, rotations = self.feet(f)
+        toes = ankles + np.einsum("nkab,kb->nka", rotations, self.toe_offsets)
+        return np.stack([ankles, toes], axis=2).reshape(-1, 4, 3)
+
+    def hip_positions(self, f: np.ndarray) -> np.ndarray:
+        """(N, 2, 3) the hip joints of feature vectors (N, D): the pelvis and the bones to each hip."""
+        offsets = self.character.rest_translations
+        pelvis_rotation = _from_euler(f[:, 3:6]) @ self.ref_pelvis
+        hips = []
+        for chain in self.hip_chains:
+            position, rotation = f[:, 0:3], pelvis_rotation
+            for j in chain:
+                position = position + rotation @ offsets[j]
+                if j != chain[-1]:
+                    k = self.joints.index(j)
+                    rotation = rotation @ self.rest_local[j] @ _from_euler(f[:, 20 + 3 * k: 23 + 3 * k])
+            hips.append(position)
+        return np.stack(hips, axis=1)
+
+    def reach(self, f: np.ndarray) -> np.ndarray:
+        """Feature vectors (N, D) with the pelvis moved (legs.reach_shift) so that the leg IK
+        reaches both ankle targets: a blend that puts an ankle beyond the leg's length no longer
+        leaves the leg short of it."""
+        shift = reach_shift(self.hip_positions(f), np.stack([f[:, 6:9], f[:, 12:15]], axis=1), self.leg_reach)
+        if not shift.any():
+            return f
+        f = np.array(f, dtype=float)
+        f[:, 0:3] += shift
+        return f
 
     @staticmethod
     def _place(world, positions, position, yaw):

@@ -104,3 +104,34 @@ def aim_rotation(
     world, norm = bone_frame(bone_target, forward_target)
     rotations = world @ np.swapaxes(local_frame, -1, -2)
     return np.where((norm > 1e-9)[:, None, None], rotations, current)
+
+
+REACH_MARGIN_M = 0.01
+"""reach_shift leaves each leg this short of straight: near full stretch the knee swings a long way
+for the least move of the hip or the ankle."""
+REACH_ITERATIONS = 6
+
+
+def reach_shift(hips: np.ndarray, targets: np.ndarray, reach: np.ndarray) -> np.ndarray:
+    """(N, 3) a translation of the pelvis (and so of both hips) that brings each ankle target
+    within its leg's reach, |target − (hip + shift)| ≤ reach; zero where both already are.
+
+    hips, targets: (N, 2, 3) metres; reach: (2,) thigh + shin per leg. Each leg in turn pulls the
+    pelvis straight toward its target by what it lacks (a leg hanging short lowers the pelvis, a
+    foot planted behind moves it back), a few rounds so that two legs agree where they can; where
+    no shift reaches both, the legs share the miss.
+    """
+    shift = np.zeros((hips.shape[0], 3))
+    limit = reach - REACH_MARGIN_M
+    for _ in range(REACH_ITERATIONS):
+        moved = False
+        for leg in range(2):
+            delta = targets[:, leg] - hips[:, leg] - shift
+            distance = np.linalg.norm(delta, axis=-1)
+            short = distance - limit[leg]
+            if (short > 0).any():
+                moved = True
+                shift += np.where(short > 0, short / np.maximum(distance, 1e-12), 0.0)[:, None] * delta
+        if not moved:
+            break
+    return shift

@@ -11,6 +11,7 @@ import numpy as np
 
 from studio.model.action_model import ActionExample, ActionModel, build_action_model
 from studio.model.character import Character, facing_yaw, local_frame
+from studio.model.contacts import detect_contacts
 from studio.model.continuity import Anchor
 from studio.model.features import FeatureSpace
 from studio.model.pca import ModelError
@@ -266,10 +267,12 @@ def build_project(project, progress: Callable[[float, str], None] | None = None,
                 raise ModelError(f"action model {spec.name!r}: motion {clip.id!r} has no key-pose frame")
             f = features.unwrap(features.encode(p, w, lrot))
             errors.append(_round_trip_mm(features, f, p))
+            frame_time = motions(clip.id).frame_time
             examples.append(ActionExample(
-                f, clip.key_frame - clip.trim[0], motions(clip.id).frame_time,
+                f, clip.key_frame - clip.trim[0], frame_time,
                 _ground(p[0, features.pelvis]), _ground(p[-1, features.pelvis]),
                 _turn(facing_yaw(character, p[0]), facing_yaw(character, p[-1])),
+                detect_contacts(p[:, features.contact_joints], frame_time, features.floor),
             ))
         key = input_key([e.features for e in examples] + [np.array([e.key for e in examples])], spec.components,
                         spec.assignment)

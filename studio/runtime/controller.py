@@ -23,11 +23,14 @@ import numpy as np
 
 from studio.model.action_model import ActionModel
 from studio.model.character import yaw_matrix
+from studio.model.contacts import planted
 from studio.model.features import Pose
 from studio.model.pose_model import PoseModel
 from studio.model.selection import Selector, SelectionSpace
 
+from .blend_limit import limited_progress
 from .controls import Controls
+from .foot_lock import FootLock
 
 
 MAX_STEP = 3600.0  # seconds: longer than any action or blend, so a longer dt plays the same
@@ -58,7 +61,8 @@ class ControllerSettings:
 
 @dataclass(frozen=True, eq=False)
 class CharacterPose:
-    """One step's output: the pose, its feature vector, and the controller's state."""
+    """One step's output: the pose, the feature vector it was decoded from, and the controller's
+    state; contacts (4,): the heels and toes planted (model.contacts.CONTACT_POINTS)."""
 
     pose: Pose
     feature: np.ndarray
@@ -69,6 +73,7 @@ class CharacterPose:
     blend: float
     position: np.ndarray
     yaw: float
+    contacts: np.ndarray
 
     @property
     def global_positions(self) -> np.ndarray:
@@ -85,6 +90,14 @@ def _fit(values: np.ndarray, n: int) -> np.ndarray:
     return out
 
 
+SPEED_LIMIT = 1.0
+"""A transition into or out of an action lasts its setting, or longer where that would move a
+joint faster than this multiple of the action's top speed (blend_limit.limited_progress); a foot
+released by the foot lock keeps under it too."""
+IDLE_SPEED_LIMIT = 1.0
+"""m/s: the speed limit of the feet (foot_lock) before any action has played."""
+
+
 class Controller:
     """`step(controls, dt) -> CharacterPose`; the same inputs always give the same poses."""
 
@@ -93,6 +106,8 @@ class Controller:
         if len(actions) != len(selection):
             raise ValueError(f"{len(actions)} action models but {len(selection)} selection points")
         self.pose_model, self.actions, self.selection, self.settings = pose, actions, selection, settings
+        self.feet = FootLock(pose.features)
+        self.body = [j for j in range(pose.features.character.skeleton.num_joints) if j not in pose.features.ancestors]
         self.reset()
 
     def reset(self, position=(0.0, 0.0, 0.0), yaw: float = 0.0) -> None:
@@ -100,12 +115,16 @@ class Controller:
         self.position, self.yaw = np.array(position, dtype=float), float(yaw)
         self.selector = Selector(self.selection)
         self.state, self.action, self.tau, self.autoplay = ActionState.IDLE, None, 0.0, False
-        self.blend, self.blend_at_end, self.elapsed = 0.0, 0.0, 0.0
+        self.blend = 0.0
         self.source: np.ndarray | None = None
         self.offset = np.zeros(3)  # where the current action is played, on the ground
         self.snapshot: np.ndarray | None = None
         self.armed = True
         self.output: np.ndarray | None = None
+        self.output_contacts = self.source_contacts = self.snapshot_contacts = np.ones(4)
+        self.speed_limit = IDLE_SPEED_LIMIT
+        self.shown: np.ndarray | None = None  # (J, 3) the blend's joints last step, while blending
+        self.feet.reset()
 
     @property
     def max_phi(self) -> int:
@@ -125,33 +144,42 @@ class Controller:
         controls, dt = Controls.coerce(controls), _seconds(dt)
         selected = self.selector.update(controls.s, self.executing) if self.actions else None
         base = self.pose_model.feature(_fit(controls.theta, self.pose_model.k))
+        features = self.pose_model.features
+        base_contacts = planted(features.contact_points(base[None])[0], features.floor).astype(float)
         trigger = selected is not None and ((controls.t > 0 and self.armed) or controls.execute)
         self.armed = controls.t <= 0
         if trigger and self.state in (ActionState.IDLE, ActionState.TRANSITION):
             self._begin(self.actions[selected], controls, base)
         if self.executing:
-            f = self._advance(controls, dt, base)
+            f, contacts = self._advance(controls, dt, base, base_contacts)
         elif self.state is ActionState.TRANSITION:
-            self.elapsed += dt
-            self.blend = max(0.0, self.blend_at_end * (1.0 - self.elapsed / max(self.settings.transition_out, 1e-9)))
+            self.blend = 1.0 - self._blend_step(1.0 - self.blend, self.settings.transition_out, self.snapshot, base, dt)
             f = (1 - self.blend) * base + self.blend * self.snapshot
+            contacts = (1 - self.blend) * base_contacts + self.blend * self.snapshot_contacts
             if self.blend <= 0.0:
                 self.state, self.action = ActionState.IDLE, None
         else:
-            f = base
-        self.output = f
-        pose = self.pose_model.features.decode(f, self.position, self.yaw)
-        return CharacterPose(pose, f, self.state, self.action.name if self.action else None,
+            f, contacts = base, base_contacts
+        self.output, self.output_contacts = f, contacts
+        shown = self.feet.apply(f, contacts, self.position, self.yaw, dt, self.speed_limit)
+        pose = features.decode(shown, self.position, self.yaw)
+        return CharacterPose(pose, shown, self.state, self.action.name if self.action else None,
                              None if selected is None else self.actions[selected].name, self.tau, self.blend,
-                             self.position.copy(), self.yaw)
+                             self.position.copy(), self.yaw, self.feet.planted.copy())
 
     def _begin(self, model: ActionModel, controls: Controls, base: np.ndarray) -> None:
         self.source = None if self.state is ActionState.IDLE else self.output
+        self.source_contacts = self.output_contacts
         self.state, self.action, self.tau, self.autoplay = ActionState.EXECUTING, model, 0.0, controls.execute
-        self.elapsed, self.blend = 0.0, 0.0
-        self.offset = self._offset(model, _fit(controls.phi, model.n_phi), base if self.source is None else self.output)
+        self.blend = 0.0
+        phi = _fit(controls.phi, model.n_phi)
+        source = base if self.source is None else self.output
+        self.offset = self._offset(model, phi, source)
+        self.speed_limit = SPEED_LIMIT * model.top_speed
+        self.shown = None
 
-    def _advance(self, controls: Controls, dt: float, base: np.ndarray) -> np.ndarray:
+    def _advance(self, controls: Controls, dt: float, base: np.ndarray,
+                 base_contacts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         model = self.action
         phi = _fit(controls.phi, model.n_phi)
         rate = self.settings.execution_speed / max(model.duration(phi), 1e-3)
@@ -160,23 +188,34 @@ class Controller:
         self.tau = float(np.clip(self.tau + np.clip(target - self.tau, -rate * dt, rate * dt), 0.0, 1.0))
         if self.tau >= model.no_return:
             self.state = ActionState.PAST_NO_RETURN
-        self.elapsed += dt
-        self.blend = min(1.0, self.elapsed / max(self.settings.transition_in, 1e-9))
         action = model.features.shift(model.feature_at(phi, self.tau), self.offset)
-        source = base if self.source is None else self.source
+        action_contacts = model.contacts_at(phi, self.tau)
+        source, source_contacts = (base, base_contacts) if self.source is None else (self.source, self.source_contacts)
+        if self.blend < 1.0:
+            self.blend = self._blend_step(self.blend, self.settings.transition_in, source, action, dt)
         f = (1 - self.blend) * source + self.blend * action
-        if self.tau >= 1.0:
-            if model.moves_body:
-                action = self._advance_coordinates(model, phi, action, base)
-                f = (1 - self.blend) * base + self.blend * action
-            self._end(action)
-        elif self.tau <= 0.0 and target <= 0.0:
-            self._end(action)
-        return f
+        contacts = (1 - self.blend) * source_contacts + self.blend * action_contacts
+        if self.tau >= 1.0 and model.moves_body:
+            f = self._advance_coordinates(model, phi, f, base)
+        if self.tau >= 1.0 or (self.tau <= 0.0 and target <= 0.0):
+            self._end(f, contacts)
+        return f, contacts
 
-    def _end(self, last: np.ndarray) -> None:
-        self.state, self.snapshot, self.elapsed = ActionState.TRANSITION, last, 0.0
-        self.blend_at_end = self.blend
+    def _end(self, last: np.ndarray, contacts: np.ndarray) -> None:
+        """The action is over: blend from the pose it ends on (`last`, as shown) back into pose control."""
+        self.state, self.snapshot, self.snapshot_contacts, self.blend = ActionState.TRANSITION, last, contacts, 1.0
+        self.shown = None
+
+    def _blend_step(self, progress: float, seconds: float, source: np.ndarray, target: np.ndarray, dt: float) -> float:
+        """A transition's weight (0: source, 1: target poses (D,)) after dt: over `seconds` at
+        the most, slower where that would move a joint faster than SPEED_LIMIT allows."""
+        positions = self.pose_model.features.decode(np.stack([source, target])).global_positions[:, self.body]
+        previous = positions[0] if self.shown is None else self.shown
+        limit = self.speed_limit * dt
+        progress = limited_progress(progress, min(1.0, progress + dt / max(seconds, 1e-9)), previous,
+                                    positions[0], positions[1], limit)
+        self.shown = (1 - progress) * positions[0] + progress * positions[1]
+        return progress
 
     def key_pose(self, model: ActionModel, phi: np.ndarray) -> Pose:
         """`model`'s key pose shaped by φ, where the action would play if it started now (the
@@ -195,7 +234,7 @@ class Controller:
 
     def _advance_coordinates(self, model: ActionModel, phi: np.ndarray, last: np.ndarray, base: np.ndarray) -> np.ndarray:
         """Move the character so that the pose-control pelvis (of `base`) stands on the action's
-        end pelvis, turned by its turn; return `last` (the action's last pose) re-expressed there."""
+        end pelvis, turned by its turn; return `last` (the pose shown at the end) re-expressed there."""
         _, end, turn = model.displacement(phi)
         origin = self.offset + end - yaw_matrix(turn) @ _ground(self._pelvis(base))
         self.position = self.position + yaw_matrix(self.yaw) @ origin

@@ -287,3 +287,32 @@ def test_the_t_slider_pushes_holds_and_undoes_an_action_and_the_wheel_pushes_it_
     tab.sliders.t.setValue(0)  # too late to undo: it plays out
     times = [run(1).t for _ in range(60)]
     assert max(times) == 1.0 and tab.session.output.state is not ActionState.EXECUTING
+
+
+def test_a_recorded_walk_lasts_as_long_as_it_was_performed_and_keeps_its_feet(tab, qtbot):
+    from studio.runtime.take_quality import measure
+
+    tab.timer.stop()
+    clock = FakeClock()
+    tab.ticks = TickClock(clock)
+    tab.ticks.tick()
+    rng = np.random.default_rng(4)
+    tab.selection.clicked.emit(0.5, 0.0)  # the walk
+    tab.tick()
+    qtbot.mouseClick(tab.takes.record, Qt.MouseButton.LeftButton)
+    recorder = tab.session.recorder
+    for i in range(150):  # display-like ticks of 8-40 ms, about 3.6 s
+        clock.now += rng.uniform(0.008, 0.040)
+        if i == 20:
+            tab.execute()
+        tab.tick()
+    qtbot.mouseClick(tab.takes.record, Qt.MouseButton.LeftButton)
+    [record] = tab.context.project.performance.takes
+    motion = bvh.load(tab.context.project.path(record["file"]))
+    built = tab.context.built
+    figures = measure(recorder.take, motion, built.character, built.features, "left")
+    assert recorder.take.report()["actions"]["walk"]["completed"] == 1
+    assert motion.frame_time == pytest.approx(1 / 30, abs=1e-9) and figures["duration_error_frames"] <= 1.0
+    assert record["duration_s"] == pytest.approx(clock.now - 1000.0 - recorder.take.steps[0][0], abs=1e-4)
+    assert figures["fastest_joint_m_s"] <= 1.2 * built.action("walk").top_speed
+    assert figures["slide_cm"] <= 1.0 and figures["ik_miss_mm"] <= 1.0
