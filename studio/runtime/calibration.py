@@ -12,6 +12,7 @@ polyline flexion reaches 160-170° in `grab`); the thumb bends far less (0°, 15
 from __future__ import annotations
 
 from collections.abc import Sequence
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -72,13 +73,7 @@ class HandCalibration:
 
     def bends_from_angles(self, angles: np.ndarray) -> np.ndarray:
         """Flexion angles (..., 5) in degrees -> bends (..., 5) in [-1, 1]."""
-        offset = np.asarray(angles, dtype=float) - self.finger_neutral_deg
-        span = np.where(
-            offset >= 0,
-            self.finger_bent_deg - self.finger_neutral_deg,
-            self.finger_neutral_deg - self.finger_extended_deg,
-        )
-        return np.clip(offset / span, -1.0, 1.0)
+        return _bends(np.asarray(angles, dtype=float), *(rows[0] for rows in _stacked((self,))[2:]))
 
     def bends(self, hand: HandState) -> np.ndarray:
         """The (5,) finger bends of a hand sample: from its joints, or its own bends clamped."""
@@ -97,6 +92,35 @@ class HandCalibration:
         if not isinstance(data, dict):
             raise ValueError(f"calibration of the {side} hand must be an object")
         return cls(**{name: data.get(name, getattr(default, name)) for name in _FIELDS})
+
+
+@functools.lru_cache(maxsize=16)
+def _stacked(calibrations: tuple[HandCalibration, ...]) -> tuple[np.ndarray, ...]:
+    """(n, .) rows of n hands' calibrations: palm neutral and range, finger neutral, the spans of
+    bending (bent - neutral) and of extending (neutral - extended)."""
+    rows = [(c.palm_neutral, c.palm_range, c.finger_neutral_deg, c.finger_bent_deg - c.finger_neutral_deg,
+             c.finger_neutral_deg - c.finger_extended_deg) for c in calibrations]
+    return tuple(np.array(column) for column in zip(*rows))
+
+
+def _bends(angles: np.ndarray, neutral: np.ndarray, bending: np.ndarray, extending: np.ndarray) -> np.ndarray:
+    offset = angles - neutral
+    return np.clip(offset / np.where(offset >= 0, bending, extending), -1.0, 1.0)
+
+
+def normalise_positions(calibrations: Sequence[HandCalibration], palms: np.ndarray) -> np.ndarray:
+    """Palms (n, 3) of n hands, each by its calibration, as `normalise_position` does: (n, 3)."""
+    neutral, span = _stacked(tuple(calibrations))[:2]
+    return np.clip((palms - neutral) / span, -1, 1)
+
+
+def hand_bends(calibrations: Sequence[HandCalibration], hands: Sequence[HandState]) -> np.ndarray:
+    """The (n, 5) finger bends of n hand samples, each by its calibration, as `bends` does; the
+    flexion of hands with joints in one array operation."""
+    if not all(hand.finger_joints is not None for hand in hands):
+        return np.array([c.bends(hand) for c, hand in zip(calibrations, hands)])
+    angles = finger_flexion(np.array([hand.finger_joints for hand in hands]))
+    return _bends(angles, *_stacked(tuple(calibrations))[2:])
 
 
 @dataclass(frozen=True)

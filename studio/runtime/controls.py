@@ -18,14 +18,23 @@ def _vector(values, size: int | None = None) -> np.ndarray:
         raise ValueError(f"expected a flat list of numbers, got {values!r}")
     if size is not None and array.shape != (size,):
         raise ValueError(f"expected {size} values, got {array.size}")
-    if not np.isfinite(array).all() or (np.abs(array) > 1.0).any():
+    if not _valid(array):
         raise ValueError(f"values must be finite and in [-1, 1], got {array.tolist()}")
     return array
 
 
 def _valid(values) -> bool:
-    array = np.asarray(values, dtype=float)
-    return bool(np.isfinite(array).all() and (np.abs(array) <= 1.0).all())
+    """Every value finite and in [-1, 1] (a NaN fails the comparison). Controls hold a few values:
+    a loop over Python floats costs less than numpy's reductions."""
+    return all(-1.0 <= v <= 1.0 for v in np.asarray(values, dtype=float).ravel().tolist())
+
+
+def _number(value) -> float:
+    """One number in [-1, 1] (a plain float is checked without numpy)."""
+    number = value if isinstance(value, float) else float(_vector(np.reshape(value, 1))[0])
+    if not -1.0 <= number <= 1.0:
+        raise ValueError(f"values must be finite and in [-1, 1], got {[number]}")
+    return number
 
 
 @dataclass(frozen=True, eq=False)
@@ -48,7 +57,7 @@ class Controls:
         object.__setattr__(self, "theta", _vector(self.theta))
         object.__setattr__(self, "phi", _vector(self.phi))
         object.__setattr__(self, "s", _vector(self.s, 2))
-        object.__setattr__(self, "t", float(_vector(np.reshape(self.t, 1))[0]))
+        object.__setattr__(self, "t", _number(self.t))
         if not isinstance(self.execute, (bool, np.bool_)):
             raise ValueError(f"execute must be true or false, got {self.execute!r}")
         object.__setattr__(self, "execute", bool(self.execute))

@@ -19,14 +19,24 @@ def component_dofs(assignment: Assignment, k: int) -> list[str | None]:
     return [assignment.dof_of(j) for j in range(k)]
 
 
-def hand_controls(raw: Controls, theta_signs: np.ndarray, model: ActionModel | None) -> Controls:
+def finger_order(model: ActionModel | None) -> np.ndarray:
+    """For each φ component of `model`, where its finger is in [ACTION_DOFS values..., 0] (the
+    trailing 0 where no finger drives it); no components without a model."""
+    if model is None:
+        return np.zeros(0, dtype=int)
+    dofs = component_dofs(model.assignment, model.n_phi)
+    return np.array([ACTION_DOFS.index(d) if d in ACTION_DOFS else len(ACTION_DOFS) for d in dofs], dtype=int)
+
+
+def hand_controls(raw: Controls, theta_signs: np.ndarray, model: ActionModel | None,
+                  order: np.ndarray | None = None) -> Controls:
     """The controls for `model`, the action model selected at raw.s: θ (k,) times the pose
     assignment's signs, φ_j the finger (raw.phi, in ACTION_DOFS order) that `model`'s assignment
-    gives component j (0 where none does; no φ without a model); t and s as they are."""
-    fingers = dict(zip(ACTION_DOFS, raw.phi))
-    dofs = component_dofs(model.assignment, model.n_phi) if model is not None else []
-    phi = [fingers.get(dof, 0.0) for dof in dofs]
-    return Controls(raw.theta * theta_signs, np.array(phi), raw.t, raw.s, False)
+    gives component j (0 where none does; no φ without a model); t and s as they are. `order` is
+    `finger_order(model)`, when the caller keeps it."""
+    order = finger_order(model) if order is None else order
+    phi = np.append(raw.phi, 0.0)[order]
+    return Controls(raw.theta * theta_signs, phi, raw.t, raw.s, False)
 
 
 class HandDriver:
@@ -40,6 +50,7 @@ class HandDriver:
         dofs = component_dofs(pose.assignment, self.k)
         self.pipeline = InputPipeline(calibration, settings, dofs, ACTION_DOFS)
         self.signs = np.array([pose.assignment.sign.get(d, 1.0) if d else 1.0 for d in dofs])
+        self._orders = {id(model): finger_order(model) for model in controller.actions}
 
     def feed(self, frame: HandFrame) -> None:
         self.pipeline.feed(frame)
@@ -48,4 +59,5 @@ class HandDriver:
         """The latest controls, φ ordered for the model the selection picks at their s (the one
         the controller's next step uses)."""
         raw = self.pipeline.controls(self.k, len(ACTION_DOFS))
-        return hand_controls(raw, self.signs, self.controller.select(raw.s))
+        model = self.controller.select(raw.s)
+        return hand_controls(raw, self.signs, model, self._orders.get(id(model)) if model is not None else None)

@@ -49,10 +49,10 @@ class HandState:
         """True when every value of this sample is finite and within ±MAX_VALUE (NaN fails), so
         the differences, norms and filters computed from it stay finite."""
         fingers = self.finger_joints if self.finger_joints is not None else self.finger_bends
-        return bool(
+        return bool(  # max() of an array with a NaN is NaN, and NaN <= x is false
             abs(self.confidence) <= MAX_VALUE
-            and (np.abs(self.palm_position) <= MAX_VALUE).all()
-            and (np.abs(fingers) <= MAX_VALUE).all()
+            and np.abs(self.palm_position).max() <= MAX_VALUE
+            and np.abs(fingers).max() <= MAX_VALUE
         )
 
 
@@ -86,8 +86,10 @@ def finger_flexion(joints: np.ndarray) -> np.ndarray:
     angles between consecutive bones (at pip and at dip), 0 for a straight finger, about 160-170
     for a fist in the Leap recordings. A zero-length bone gives NaN.
     """
-    bones = np.diff(np.asarray(joints, dtype=float), axis=-2)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        bones = bones / np.linalg.norm(bones, axis=-1, keepdims=True)
-    cosines = np.clip(np.sum(bones[..., :-1, :] * bones[..., 1:, :], axis=-1), -1.0, 1.0)
-    return np.degrees(np.arccos(cosines)).sum(axis=-1)
+    joints = np.asarray(joints, dtype=float)
+    bones = joints[..., 1:, :] - joints[..., :-1, :]
+    squares = np.einsum("...i,...i->...", bones, bones)
+    dots = np.einsum("...i,...i->...", bones[..., :-1, :], bones[..., 1:, :])
+    lengths = np.sqrt(squares[..., :-1] * squares[..., 1:])
+    cosines = np.divide(dots, lengths, out=np.full_like(dots, np.nan), where=lengths > 0)
+    return np.degrees(np.arccos(np.clip(cosines, -1.0, 1.0)).sum(axis=-1))

@@ -10,6 +10,7 @@ t = left_z (a forward push; <= 0 is no action); s = (left_x, left_y).
 """
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 
 import numpy as np
@@ -38,14 +39,16 @@ def check_dofs(dofs: Sequence[str | None]) -> tuple[str | None, ...]:
     return dofs
 
 
-def dof_values(position: np.ndarray, bends: np.ndarray) -> np.ndarray:
-    """Normalised palm position (3,) in device axes and bends (5,) -> the 8 HAND_DOFS values."""
-    return np.concatenate([np.asarray(position, dtype=float) * DEVICE_TO_FORWARD, bends])
+@functools.lru_cache(maxsize=64)
+def _indices(dofs: tuple[str | None, ...], n: int) -> np.ndarray:
+    """Where each of n values comes from in [left inputs, right inputs, 0]: a DOF's index, or the
+    trailing 0 for None and for components past the list."""
+    zero = len(DOF_NAMES)
+    return np.array([DOF_NAMES.index(d) if d is not None else zero for d in dofs[:n]] + [zero] * (n - len(dofs[:n])),
+                    dtype=int)
 
 
-def _pick(values: dict[str, float], dofs: Sequence[str | None], n: int) -> np.ndarray:
-    picked = [values[d] if d is not None else 0.0 for d in dofs[:n]]
-    return np.array(picked + [0.0] * (n - len(picked)))
+LEFT_X, LEFT_Y, LEFT_Z = (DOF_NAMES.index(f"left_{axis}") for axis in "xyz")
 
 
 def map_controls(
@@ -56,15 +59,11 @@ def map_controls(
     n_phi: int,
 ) -> Controls:
     """Table 2: inputs {"left": (8,), "right": (8,)} in [-1, 1] -> Controls with k thetas, n_phi phis."""
-    values = {
-        f"{side}_{dof}": float(v)
-        for side in SIDES
-        for dof, v in zip(HAND_DOFS, np.clip(inputs[side], -1.0, 1.0))
-    }
+    values = np.clip(np.concatenate([inputs["left"], inputs["right"], [0.0]]), -1.0, 1.0)
     return Controls(
-        theta=_pick(values, theta_dofs, k),
-        phi=_pick(values, phi_dofs, n_phi),
-        t=values["left_z"],
-        s=np.array([values["left_x"], values["left_y"]]),
+        theta=values[_indices(tuple(theta_dofs), k)],
+        phi=values[_indices(tuple(phi_dofs), n_phi)],
+        t=float(values[LEFT_Z]),
+        s=values[[LEFT_X, LEFT_Y]],
         execute=False,
     )

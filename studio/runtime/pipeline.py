@@ -13,16 +13,16 @@ from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 
-from studio.runtime.calibration import Calibration
+from studio.runtime.calibration import Calibration, hand_bends, normalise_positions
 from studio.runtime.controls import Controls
-from studio.runtime.filters import MovingAverage, dead_zone
+from studio.runtime.filters import DeadZone, MovingAverage
 from studio.runtime.hands import SIDES, HandFrame, HandState
 from studio.runtime.mapping import (
     DEFAULT_PHI_DOFS,
     DEFAULT_THETA_DOFS,
+    DEVICE_TO_FORWARD,
     HAND_DOFS,
     check_dofs,
-    dof_values,
     map_controls,
 )
 
@@ -40,7 +40,7 @@ class InputSettings:
     def __post_init__(self) -> None:
         MovingAverage(self.filter_window_ms)  # validates the window
         for width in (self.position_dead_zone, self.finger_dead_zone):
-            dead_zone(0.0, width)  # validates the width
+            DeadZone(width)  # validates the width
         if not 0 <= self.min_confidence <= 1:
             raise ValueError(f"min_confidence must be in [0, 1], got {self.min_confidence!r}")
 
@@ -77,35 +77,40 @@ class InputPipeline:
         self.phi_dofs = check_dofs(phi_dofs)
         self._filters = {side: MovingAverage(self.settings.filter_window_ms) for side in SIDES}
         self._inputs = {side: np.zeros(len(HAND_DOFS)) for side in SIDES}
+        self._dead_zone = DeadZone([self.settings.position_dead_zone] * 3 + [self.settings.finger_dead_zone] * 5)
         self.timestamp: float | None = None
         self.tracked = {side: False for side in SIDES}  # valid in the latest sample
         self.held = {side: 0 for side in SIDES}  # samples in which the hand held its values
         self.stale_frames = 0  # frames older than the latest, ignored
 
     def feed(self, frame: HandFrame) -> None:
-        """Process one device sample (frames must come in timestamp order; older ones are ignored)."""
+        """Process one device sample (frames must come in timestamp order; older ones are ignored).
+        Both hands go through the calibration together, one array operation for the two."""
         if self.timestamp is not None and frame.timestamp < self.timestamp:
             self.stale_frames += 1
             return
         self.timestamp = frame.timestamp
+        usable = [side for side in SIDES if self._usable(frame.hand(side))]
+        raw = self._raw_inputs(usable, [frame.hand(side) for side in usable])
         for side in SIDES:
-            raw = self._raw_inputs(side, frame.hand(side))
-            self.tracked[side] = raw is not None
-            if raw is None:
+            row = usable.index(side) if side in usable else None
+            self.tracked[side] = row is not None and bool(np.isfinite(raw[row]).all())
+            if not self.tracked[side]:
                 self.held[side] += 1
                 continue
-            smooth = self._filters[side].feed(frame.timestamp, raw)
-            self._inputs[side] = np.concatenate([
-                dead_zone(smooth[:3], self.settings.position_dead_zone),
-                dead_zone(smooth[3:], self.settings.finger_dead_zone),
-            ])
+            smooth = self._filters[side].feed(frame.timestamp, raw[row])
+            self._inputs[side] = self._dead_zone(smooth)
 
-    def _raw_inputs(self, side: str, hand: HandState | None) -> np.ndarray | None:
-        if hand is None or not hand.is_valid() or hand.confidence < self.settings.min_confidence:
-            return None
-        calibration = self.calibration.hand(side)
-        raw = dof_values(calibration.normalise_position(hand.palm_position), calibration.bends(hand))
-        return raw if np.isfinite(raw).all() else None
+    def _usable(self, hand: HandState | None) -> bool:
+        return hand is not None and hand.confidence >= self.settings.min_confidence and hand.is_valid()
+
+    def _raw_inputs(self, sides: list[str], hands: list[HandState]) -> np.ndarray:
+        """(len(sides), 8) calibrated inputs of the hands (HAND_DOFS order)."""
+        if not hands:
+            return np.zeros((0, len(HAND_DOFS)))
+        calibrations = [self.calibration.hand(side) for side in sides]
+        positions = normalise_positions(calibrations, np.array([hand.palm_position for hand in hands]))
+        return np.concatenate([positions * DEVICE_TO_FORWARD, hand_bends(calibrations, hands)], axis=1)
 
     def hand_inputs(self, side: str) -> np.ndarray:
         """The latest (8,) filtered inputs of a hand, in studio.runtime.mapping.HAND_DOFS order."""
