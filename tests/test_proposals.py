@@ -150,7 +150,10 @@ def test_hops_are_jumps_keyed_at_the_top_of_each_flight(data_dir):
     motion = bvh.load(data_dir / "cmu" / "jump" / "01_01.bvh")  # CMU subject 1: two-foot hops, 120 fps
     character = character_of(motion)
     proposal = propose(character, motion)
-    assert proposal.kind.value == "jump" and len(proposal.examples) >= 10
+    # shared/data/README.md §4: ten hops (4 toward +Z, turn, 3 toward -Z, turn, 3), apexes from its FK scan
+    apexes = [249, 445, 616, 805, 1310, 1568, 1800, 2234, 2453, 2655]
+    assert proposal.kind.value == "jump" and len(proposal.examples) == 10
+    assert np.abs(np.array([e.key_frame.value for e in proposal.examples]) - apexes).max() <= 3
     tracks = Tracks.of(character, motion)
     pelvis = tracks.joint("pelvis")[:, 1]
     airborne = ~tracks.on_ground("l") & ~tracks.on_ground("r")
@@ -158,3 +161,40 @@ def test_hops_are_jumps_keyed_at_the_top_of_each_flight(data_dir):
         key, take_off = e.key_frame.value, e.no_return_frame.value
         assert airborne[key] and airborne[take_off] and not airborne[take_off - 1]  # in the air; leaves at take-off
         assert pelvis[key] >= pelvis[take_off]  # the top of the flight
+        start, stop = e.trim.value
+        turn = np.degrees(np.ptp(np.unwrap(tracks.facing[start:stop])))
+        assert turn < 20 and stop - start < 1.6 / tracks.frame_time  # one hop, no turn-around in it
+
+
+def test_feet_standing_between_hops_are_on_the_ground(data_dir):
+    """01_01's landings press the ankles 3 cm below where they stand; standing still at the first
+    turn-around (frames 1185-1240), both feet are on the ground."""
+    motion = bvh.load(data_dir / "cmu" / "jump" / "01_01.bvh")
+    tracks = Tracks.of(character_of(motion), motion)
+    assert tracks.on_ground("l")[1185:1240].all() and tracks.on_ground("r")[1185:1240].all()
+
+
+def test_a_forward_jump_is_a_jump_not_a_gait(data_dir):
+    motion = bvh.load(data_dir / "cmu" / "jump" / "xia_neutral_16_000.bvh")  # travels 0.7 m, one jump
+    proposal = propose(character_of(motion), motion)
+    assert proposal.kind.value == "jump" and len(proposal.examples) == 1
+    example = proposal.examples[0]
+    assert abs(example.key_frame.value - 85) <= 3 and abs(example.no_return_frame.value - 63) <= 3  # README §4
+    assert angle_between(np.radians(example.orientation.value), np.radians(-90)) < np.radians(15)  # faces -X
+
+
+def test_runs_are_gaits_not_jumps(data_dir):
+    """A run's flights follow a one-footed push-off: not a jump."""
+    for rel in ("run/dataset-2_run_normal_001.bvh", "dash/dataset-1_dash_active_001.bvh"):
+        motion, character = _load(data_dir, rel)
+        assert propose(character, motion).kind.value == "gait"
+
+
+def test_a_high_punch_is_a_reach_not_a_raise(data_dir):
+    """Xia's depressed left punch ends 10 cm above the head, the arm 21° above the horizontal."""
+    motion = bvh.load(data_dir / "cmu" / "punch" / "xia_depressed_18_000.bvh")
+    proposal = propose(character_of(motion), motion)
+    assert proposal.kind.value == "reach" and proposal.effector == "left hand"
+    (example,) = proposal.examples
+    assert abs(example.key_frame.value - 47) <= 3  # README §4: full left-arm extension
+    assert angle_between(np.radians(example.orientation.value), np.radians(-93)) < np.radians(15)

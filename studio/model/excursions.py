@@ -24,7 +24,14 @@ EFFECTORS = ("hand_l", "hand_r", "ankle_l", "ankle_r", "head")
 NAMES = {"hand_l": "left hand", "hand_r": "right hand", "ankle_l": "left foot", "ankle_r": "right foot",
          "head": "head", "pelvis": "pelvis"}
 AIRBORNE_S = 0.1
-"""Both feet off the ground together for this long: a jump's flight."""
+"""Both feet off the ground together for this long: a jump's flight ..."""
+TOGETHER_S = 0.1
+"""... when they left the ground within this of each other (a two-footed take-off; a run's flight
+follows a one-footed push-off, the other foot off the ground for 0.3 s already in every Bandai run
+and dash)."""
+STAND_M = 0.02
+"""A jump's pelvis this close to its height at rest stands (before the take-off's crouch, after the
+landing's)."""
 BOUNCE_S = 0.25
 UPPER = ("hand_l", "hand_r", "head")
 """The body is in its ready pose when these are at rest (a guard, a sword stance): the feet may shuffle."""
@@ -112,11 +119,16 @@ def moving_effector(tracks: Tracks, reach: dict[str, np.ndarray]) -> Effector:
 
 
 def flights(tracks: Tracks) -> list[tuple[int, int]]:
-    """[start, stop) of every run of frames with both feet off the ground at least `AIRBORNE_S` long;
-    flights less than `BOUNCE_S` apart are one (a stumble on landing)."""
-    airborne = ~tracks.on_ground("l") & ~tracks.on_ground("r")
+    """[start, stop) of every run of frames with both feet off the ground at least `AIRBORNE_S` long,
+    after both left it within `TOGETHER_S`; flights less than `BOUNCE_S` apart are one (a stumble on
+    landing)."""
+    ground = {side: tracks.on_ground(side) for side in "lr"}
+    airborne = ~ground["l"] & ~ground["r"]
     merged: list[tuple[int, int]] = []
     for a, b in runs(airborne, odd_frames(tracks, AIRBORNE_S)):
+        left = [np.flatnonzero(ground[side][:a]) for side in "lr"]
+        if any(on.size == 0 or a - 1 - on[-1] > TOGETHER_S / tracks.frame_time for on in left):
+            continue
         if merged and a - merged[-1][1] < BOUNCE_S / tracks.frame_time:
             merged[-1] = (merged[-1][0], b)
         else:
@@ -157,17 +169,48 @@ def _cores(tracks: Tracks, excursion: np.ndarray, home: np.ndarray) -> list[tupl
     return merged
 
 
-def repetitions(tracks: Tracks, reach: dict[str, np.ndarray], effector: Effector,
-                cores: list[tuple[int, int]] | None = None) -> list[Repetition]:
-    """The repetitions of the effector's action (or of the given `cores`: a jump's flights), each
-    trimmed (see `_start`, `_stop`)."""
+def jumps(tracks: Tracks, airborne: list[tuple[int, int]]) -> list[Repetition]:
+    """One repetition per flight, from where the pelvis starts to sink into the take-off's crouch to
+    where it has risen out of the landing's: its last frame at its standing height (within `STAND_M`
+    of rest) or at the top before the crouch (where, smoothed over 0.1 s, it turns from rising to
+    sinking), to the first such frame after the landing's bottom. The arms swing on between hops and
+    the body never stands still, so the trims of actions in place would run from one flight to the
+    next, turn-arounds included."""
+    dip = jumping_pelvis(tracks).excursion
+    rise = smooth(tracks.velocity(tracks.joint("pelvis")[:, 1]), odd_frames(tracks, 0.1))
+    found: list[Repetition] = []
+    for i, (a, b) in enumerate(airborne):
+        low = found[-1].stop if found else 0
+        high = airborne[i + 1][0] if i + 1 < len(airborne) else tracks.frames
+        start = a
+        while start > low and rise[start - 1] > 0:  # back through the push up to the crouch's bottom
+            start -= 1
+        while start > low and dip[start] >= STAND_M and rise[start - 1] < 0:  # and up to standing, or the top
+            start -= 1
+        stop = b
+        while stop < high - 1 and rise[stop] < 0:  # on through the landing's sink to its bottom
+            stop += 1
+        while stop < high - 1 and dip[stop] >= STAND_M and rise[stop] > 0:  # and up to standing, or the top
+            stop += 1
+        stop += 1
+        found.append(Repetition(
+            start, stop, a, b,
+            "from where the pelvis starts to sink into the take-off's crouch" if start > low else
+            "from the previous jump's end" if low else "from the take's start",
+            "to where the pelvis has risen out of the landing" if stop < high else
+            "to the take's end" if high == tracks.frames else "to where the next jump begins"))
+    return found
+
+
+def repetitions(tracks: Tracks, reach: dict[str, np.ndarray], effector: Effector) -> list[Repetition]:
+    """The repetitions of the effector's action, each trimmed (see `_start`, `_stop`)."""
     hold = odd_frames(tracks, READY_S)
     home = held(np.max(list(reach.values()), axis=0) < READY_M, hold)
     ready = held(np.max([reach[r] for r in UPPER], axis=0) < READY_M, hold)
     back = held(np.max([effector.excursion, reach["ankle_l"], reach["ankle_r"]], axis=0) < READY_M, hold)
     speed = smooth(tracks.body_speed, odd_frames(tracks, 0.1))
     settled = held(speed < SETTLED, odd_frames(tracks, SETTLE_S))
-    cores = _cores(tracks, effector.excursion, home) if cores is None else cores
+    cores = _cores(tracks, effector.excursion, home)
     found: list[Repetition] = []
     for i, (a, b) in enumerate(cores):
         low = found[-1].stop if found else 0

@@ -12,7 +12,7 @@ from .tracks import Tracks, angle_between, mean_yaw, yaw_of
 
 KINDS = {
     "reach": "a hand strike (the hand reaches out)",
-    "raise": "a raised hand (the hand goes above the head)",
+    "raise": "a raised hand (the arm points up, the hand above the head)",
     "kick": "a kick (a foot leaves the ground)",
     "swing": "a two-handed swing (both hands hold one thing)",
     "bend": "a bend (the head goes down)",
@@ -26,6 +26,9 @@ TOP_BAND_M = 0.03
 """A raised hand that comes back within this of its highest several times (a wave) ..."""
 FIRST_REACH_S = 0.7
 """... takes its key at the highest of its tops in this long after the first of them."""
+RAISE_DEG = 35.0
+"""A hand above the head is raised when its arm points up at least this much (shoulder to hand above
+the horizontal): Bandai's raises and waves at 46-71°, Xia's high left punch at 21°."""
 DIRECTION_S = 0.07
 """A strike's direction is averaged over the key ± this."""
 
@@ -40,7 +43,10 @@ def kind_of(tracks: Tracks, effector: Effector) -> str:
     if effector.held:
         return "swing"
     top = int(np.argmax(effector.excursion))
-    return "raise" if effector.track(tracks)[top, 1] > tracks.joint("head")[top, 1] else "reach"
+    arm = np.mean([tracks.joint(r)[top] - tracks.joint(r.replace("hand", "upper_arm"))[top] for r in effector.roles], axis=0)
+    up = np.degrees(np.arcsin(arm[1] / max(float(np.linalg.norm(arm)), 1e-9)))
+    above = effector.track(tracks)[top, 1] > tracks.joint("head")[top, 1]
+    return "raise" if above and up >= RAISE_DEG else "reach"
 
 
 def _frames(tracks: Tracks, seconds: float) -> int:

@@ -3,8 +3,9 @@ no return (METHOD §1, §3, §6), each with a confidence in [0, 1] and its reaso
 
 The criteria, and why:
 
-- **Locomotion or action in place.** A take is locomotion when the pelvis travels faster than
-  `TRAVEL_SPEED` in at least three quarters of its frames: every Bandai gait (walks, runs, dashes,
+- **Locomotion or action in place.** A take with a jump's flight (below) is a jump, however far it
+  travels (Xia's forward jump travels in 89% of its frames). Else it is locomotion when the pelvis
+  travels faster than `TRAVEL_SPEED` in at least three quarters of its frames: every Bandai gait (walks, runs, dashes,
   walking backward, turning) travels at 0.5 m/s or more at its 25th percentile, every strike,
   gesture and bow at 0.15 m/s or less.
 - **Locomotion** (`gait`). The examples are gait cycles from one mid-stance of the base foot to the
@@ -28,18 +29,23 @@ The criteria, and why:
   settled (or the middle of the restless guard after it); frames at rest between repetitions are
   left out. The key pose is the effector's extreme, by the kind of action (`key_poses.KINDS`): a
   strike's farthest reach of the hand from the chest, a kick's highest point of the foot, a raised
-  hand's first full reach to the top (a wave tops out again and again; its first top is the pose
-  the gesture is recognised by), a bow's lowest head, and a two-handed swing's fastest frame (the
+  hand's (the arm pointing up, `key_poses.RAISE_DEG`) first full reach to the top (a wave tops out
+  again and again; its first top is the pose the gesture is recognised by), a bow's lowest head, and a two-handed swing's fastest frame (the
   cut, where the blade passes through its target, not the wind-up above the head). Orientation:
   the direction of the strike where it has one (hand from shoulder at the key, foot from hip and
   hands from shoulders around it, head from pelvis in a bow), because the hips of a fighter point
   far from where the fist goes (the jabs' hips yaw -71...-79° while the fist goes to 0°); else the
   facing at the first frame. Base foot: the foot planted at the key pose; where both are, the one
   that moves less through the example; where neither moves, the left (the convention).
-- **Jumps**. A take in place where both feet leave the ground together for `AIRBORNE_S` is a jump:
-  each flight is a repetition (trimmed as above), its key the pelvis's highest point, its time of no
-  return the take-off (once in the air the jump cannot be taken back), its base foot the left (both
-  feet take off and land together), its orientation the facing at the first frame.
+- **Jumps**. A take where both feet leave the ground within `TOGETHER_S` of each other and stay off
+  it for `AIRBORNE_S` is a jump (a run's flights follow a one-footed push-off): each flight is a
+  repetition, trimmed from where the pelvis starts to sink into the take-off's crouch to where it has
+  risen out of the landing's (`excursions.jumps`; the arms swing on between hops, so the body never
+  settles), its key the pelvis's highest point, its time of no return the take-off (once in the air
+  the jump cannot be taken back), its base foot the left (both feet take off and land together), its
+  orientation the facing at the first frame. A foot is on the ground within `GROUND_BAND_M` of where
+  it stands (`tracks.STANDS_SPEED`), not of its lowest: CMU 01_01's landings press the ankles 3 cm
+  lower, and the standing between hops read as 13 flights for its 10 hops.
 - **Time of no return**, per action model: where the effector heads back, the first frame after
   the key at which its excursion has fallen `HEADS_BACK` below its value at the key (a wave's hand
   comes down only at the end: its no return is late), in the model's normalised time (METHOD §6's
@@ -58,7 +64,7 @@ from studio.motion.motion import Motion
 
 from . import gait
 from .character import Character
-from .excursions import Effector, Repetition, excursions, flights, jumping_pelvis, moving_effector, repetitions
+from .excursions import Effector, Repetition, excursions, flights, jumping_pelvis, jumps, moving_effector, repetitions
 from .key_poses import KINDS, direction, key_pose, kind_of
 from .tracks import Tracks, mean_yaw
 
@@ -136,12 +142,12 @@ def propose(character: Character, motion: Motion) -> MotionProposal:
     if tracks.frames < 3:
         return _nothing(tracks, "the motion has fewer than 3 frames")
     share = float(np.mean(tracks.pelvis_speed >= TRAVEL_SPEED))
-    if share >= 0.75:
+    airborne = flights(tracks)
+    if share >= 0.75 and not airborne:
         why = f"locomotion: the pelvis travels faster than {TRAVEL_SPEED:g} m/s in {100 * share:.0f}% of the frames"
         return MotionProposal(Proposed("gait", min(1.0, share), why), "feet", _gait_examples(tracks),
                               tracks.frames, tracks.frame_time)
     reach = excursions(tracks)
-    airborne = flights(tracks)
     effector = jumping_pelvis(tracks) if airborne else moving_effector(tracks, reach)
     far = float(effector.excursion.max())
     if far < MOVES_M:
@@ -150,7 +156,7 @@ def propose(character: Character, motion: Motion) -> MotionProposal:
     moved = (f"both feet leave the ground together {len(airborne)} time(s)" if airborne else
              f"the {effector.name} goes farthest from rest ({100 * far:.0f} cm)")
     why = f"{KINDS[kind]}: {moved}; the pelvis travels in only {100 * share:.0f}% of the frames"
-    found = repetitions(tracks, reach, effector, airborne or None)
+    found = jumps(tracks, airborne) if airborne else repetitions(tracks, reach, effector)
     examples = tuple(_in_place(tracks, effector, kind, rep, airborne) for rep in found)
     return MotionProposal(Proposed(kind, 0.8, why), effector.name, examples, tracks.frames, tracks.frame_time)
 

@@ -17,7 +17,11 @@ from studio.motion.roles import JointRoles
 from .character import UP, Character
 
 GROUND_BAND_M = 0.03
-"""A foot is on the ground while its ankle or its toes are within this of their lowest in the take."""
+"""A foot is on the ground while its ankle or its toes are within this of their height where it stands."""
+STANDS_SPEED = 0.1
+"""m/s: an ankle slower than this stands on the ground; the foot's ground height is the median of its
+heights there (not the take's lowest: CMU 01_01's landings press the ankle 3 cm below where it stands,
+and the stance then reads as off the ground)."""
 PLANTED_SPEED = 0.25
 """m/s: a foot on the ground that moves slower than this horizontally is planted."""
 
@@ -104,7 +108,7 @@ class Tracks:
         return self.joint(f"ankle_{side}")
 
     def on_ground(self, side: str) -> np.ndarray:
-        """(F,) bool: the foot's ankle or toes within `GROUND_BAND_M` of their lowest in the take."""
+        """(F,) bool: the foot's ankle or toes within `GROUND_BAND_M` of their standing height."""
         return self._ground[side]
 
     def planted(self, side: str) -> np.ndarray:
@@ -115,12 +119,13 @@ class Tracks:
     def _ground(self) -> dict[str, np.ndarray]:
         out = {}
         for side in "lr":
-            ankle = self.foot(side)[:, 1]
-            low = ankle < ankle.min() + GROUND_BAND_M
+            stands = np.linalg.norm(self.velocity(self.foot(side)), axis=1) < STANDS_SPEED
             toes = self.roles.get(f"toes_{side}")
-            if toes is not None:
-                height = self.positions[:, toes, 1]
-                low |= height < height.min() + GROUND_BAND_M
+            joints = [self.roles[f"ankle_{side}"]] + ([toes] if toes is not None else [])
+            low = np.zeros(self.frames, dtype=bool)
+            for height in self.positions[:, joints, 1].T:
+                ground = np.median(height[stands]) if stands.any() else height.min()
+                low |= height < ground + GROUND_BAND_M
             out[side] = low
         return out
 
