@@ -35,6 +35,7 @@ sys.path.insert(0, str(REPO))
 from studio.model.contacts import CONTACT_POINTS, detect_contacts  # noqa: E402
 from studio.motion import bvh  # noqa: E402
 from studio.project import load_project  # noqa: E402
+from studio.project.build import example_frames  # noqa: E402
 from studio.runtime.controller import ActionState  # noqa: E402
 from studio.runtime.controls import Controls  # noqa: E402
 from studio.runtime.take import Take  # noqa: E402
@@ -74,19 +75,18 @@ def jittered(seed):
 
 
 def capture_figures(project, built, name) -> tuple[float, float, str]:
-    """The source capture's fastest joint (m/s), its base foot's slide (cm), the base foot."""
-    spec, character = project.action_model(name), built.character
+    """The source capture's fastest joint (m/s), its base foot's slide (cm), the base foot: each
+    example read as the build reads it (on the character, in its local frame on the character's floor)."""
+    spec = project.action_model(name)
     joints = built.features.contact_joints
     fastest, slid = 0.0, 0.0
     base = project.motion(spec.examples[0]).base_foot
     for clip_id in spec.examples:
-        clip = project.motion(clip_id)
-        motion = bvh.load(project.motion_path(clip_id)).slice(*clip.trim)
-        positions = motion.global_positions() * character.metres_per_unit
-        fastest = max(fastest, float(joint_speeds(positions, motion.frame_time).max()))
-        # heights and speeds as in the example's local frame (it only moves and turns the ground plane)
-        contacts = detect_contacts(positions[:, joints], motion.frame_time, built.features.floor)
-        points = [k for k, point in enumerate(CONTACT_POINTS) if point[-1] == clip.base_foot[0]]
+        positions, _, _, frame_time = example_frames(project, built.character, clip_id)
+        fastest = max(fastest, float(joint_speeds(positions, frame_time).max()))
+        contacts = detect_contacts(positions[:, joints], frame_time, built.features.floor)
+        side = project.motion(clip_id).base_foot[0]
+        points = [k for k, point in enumerate(CONTACT_POINTS) if point[-1] == side]
         slid = max([slid] + [slide(positions[:, joints[k]], contacts[:, k]) for k in points])
     return fastest, 100.0 * slid, base
 

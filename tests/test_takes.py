@@ -1,18 +1,24 @@
-"""Takes that are right, through the controller on the demo project (issue 10): performed from idle
-through an action and back at 60 Hz and at display-like jittered dt, exported at 30 fps and read
-back: duration within a frame, no joint faster than 1.2x the examples' fastest (the ground node
-included), the base foot still while planted, the leg IK on its targets."""
+"""Takes that are right, through the controller on the demo project (issue 10) and on a CMU-skeleton
+project of capture the demo does not use (tests/cmu_project.py): performed from idle through an
+action and back at 60 Hz and at display-like jittered dt, exported at 30 fps and read back: duration
+within a frame, no joint faster than 1.2x the examples' fastest (the ground node included), the base
+foot still while planted, the leg IK on its targets."""
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from studio.model.character import ground_offset
+from studio.model.contacts import detect_contacts
 from studio.motion import bvh
 from studio.project import load_project
+from studio.project.build import example_frames, motion_of
 from studio.runtime.controller import ActionState
 from studio.runtime.controls import Controls
 from studio.runtime.take import Take
 from studio.runtime.take_quality import joint_speeds, measure
+
+from cmu_project import write_cmu_project
 
 DEMO = Path(__file__).resolve().parents[1] / "projects" / "demo"
 
@@ -20,6 +26,12 @@ DEMO = Path(__file__).resolve().parents[1] / "projects" / "demo"
 @pytest.fixture(scope="module")
 def demo():
     project = load_project(DEMO)
+    return project, project.build()
+
+
+@pytest.fixture(scope="module")
+def cmu(data_dir, tmp_path_factory):
+    project = load_project(write_cmu_project(data_dir, tmp_path_factory.mktemp("cmu")))
     return project, project.build()
 
 
@@ -39,17 +51,12 @@ def _through(built, position, phi, dts):
 
 
 def _examples_fastest(project, built, name):
-    speeds = []
-    for clip_id in project.action_model(name).examples:
-        clip = project.motion(clip_id)
-        motion = bvh.load(project.motion_path(clip_id)).slice(*clip.trim)
-        speeds.append(joint_speeds(motion.global_positions() * built.character.metres_per_unit, motion.frame_time).max())
-    return max(speeds)
+    """The examples' fastest joint (m/s), read as the build reads them (on the character)."""
+    return max(joint_speeds(positions, frame_time).max() for positions, _, _, frame_time in
+               (example_frames(project, built.character, i) for i in project.action_model(name).examples))
 
 
-@pytest.mark.parametrize("name", ["jab", "kick", "walk", "turn_left"])
-def test_a_take_through_an_action_is_timed_continuous_planted_and_reached(demo, name, tmp_path):
-    project, built = demo
+def _check_takes(project, built, name, folder):
     model = built.action(name)
     position = np.array(project.action_model(name).position)
     base = project.motion(project.action_model(name).examples[0]).base_foot
@@ -59,14 +66,43 @@ def test_a_take_through_an_action_is_timed_continuous_planted_and_reached(demo, 
         for dts in (np.full(900, 1 / 60), rng.uniform(0.008, 0.040, 900)):
             dts[0] = 0.0
             take = _through(built, position, phi, dts)
-            bvh.save(take.to_motion(built.character, 30), tmp_path / "take.bvh")
-            motion = bvh.load(tmp_path / "take.bvh")
+            bvh.save(take.to_motion(built.character, 30), folder / "take.bvh")
+            motion = bvh.load(folder / "take.bvh")
             figures = measure(take, motion, built.character, built.features, base)
             assert motion.frame_time == pytest.approx(1 / 30, abs=1e-12)
             assert figures["duration_error_frames"] <= 1.0
             assert figures["fastest_joint_m_s"] <= 1.2 * fastest, (phi, figures)
             assert figures["slide_cm"] <= 1.0, (phi, figures)
             assert figures["ik_miss_mm"] <= 1.0, (phi, figures)
+
+
+@pytest.mark.parametrize("name", ["jab", "kick", "walk", "turn_left"])
+def test_a_take_through_an_action_is_timed_continuous_planted_and_reached(demo, name, tmp_path):
+    _check_takes(*demo, name, tmp_path)
+
+
+@pytest.mark.parametrize("name", ["walk", "jump"])
+def test_takes_on_the_cmu_skeleton_are_timed_continuous_planted_and_reached(cmu, name, tmp_path):
+    _check_takes(*cmu, name, tmp_path)
+
+
+def test_examples_off_the_characters_floor_stand_on_it_and_plant_their_feet(cmu):
+    """01_01 and 131_03 stand 6.5-6.9 cm higher over their floor than the Xia walk the character
+    comes from: read on the character's floor, their resting toes are where the walks' are, and a
+    jump's feet are planted before and after the flight (not one frame when read as filed)."""
+    project, built = cmu
+    floor, joints = built.features.floor, built.features.contact_joints
+    offsets = {clip_id: ground_offset(built.character, motion_of(project, built.character, clip_id))
+               for clip_id in project.action_model("jump").examples}
+    assert [round(o, 3) for o in offsets.values()] == pytest.approx([0.065, 0.065, 0.065, 0.068], abs=0.002)
+    resting = {}
+    for name in ("walk", "jump"):
+        for clip_id in project.action_model(name).examples:
+            positions, _, _, frame_time = example_frames(project, built.character, clip_id)
+            contacts = detect_contacts(positions[:, joints], frame_time, floor)
+            resting[clip_id] = np.median(positions[:, joints[[1, 3]], 1][contacts[:, [1, 3]]])
+            assert contacts[:, [1, 3]].any(axis=1).mean() > 0.3, clip_id  # a toe planted in most frames
+    assert max(resting.values()) - min(resting.values()) < 0.02  # the Xia walks differ by 1.5 cm among themselves
 
 
 def test_the_ground_node_follows_the_body_through_a_walk_and_never_jumps(demo):

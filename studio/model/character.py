@@ -14,6 +14,8 @@ from studio.motion.roles import JointRoles, detect_roles
 from studio.motion.skeleton import Skeleton
 from studio.motion.units import estimate_scale
 
+from .contacts import CONTACT_HEIGHT_M, ground_height
+
 UP = np.array([0.0, 1.0, 0.0])
 
 
@@ -31,6 +33,18 @@ class Character:
     def rig(self) -> Rig:
         """The character as a rig, for mapping motions of other skeletons onto it and takes off it."""
         return make_rig(self.skeleton, self.roles, self.reference)
+
+    @cached_property
+    def contact_joints(self) -> np.ndarray:
+        """(4,) the joints of the contact points (model.contacts.CONTACT_POINTS): per side the ankle
+        (the heel) and the toes (the ankle again where the skeleton has none)."""
+        legs = [self.roles.leg(side) for side in ("l", "r")]
+        return np.array([j for _, _, ankle, toe in legs for j in (ankle, ankle if toe is None else toe)])
+
+    @cached_property
+    def ground(self) -> float | None:
+        """The floor of the character's own file (model.contacts.ground_height), metres; None without one."""
+        return None if self.reference is None else motion_ground(self, self.reference)
 
     @property
     def rest_translations(self) -> np.ndarray:
@@ -60,12 +74,32 @@ def _yaw_matrix(yaw: float) -> np.ndarray:
     return Rotation.from_euler("Y", yaw).as_matrix()
 
 
+@lru_cache(maxsize=64)
+def motion_ground(character: Character, motion: Motion) -> float:
+    """The floor of a motion on the character (model.contacts.ground_height over all its frames), metres."""
+    positions = character.transforms(motion, np.arange(motion.num_frames))[0]
+    return ground_height(positions[:, character.contact_joints], motion.frame_time)
+
+
+def ground_offset(character: Character, motion: Motion) -> float:
+    """How far the motion's floor lies above the character's (metres): 0 within CONTACT_HEIGHT_M,
+    where the contact detector already takes both for one floor (the estimate varies by a few mm
+    with the style of a motion of the same capture), else the difference, which the example's
+    local frame removes so that every file stands on the character's floor. 0 for a character
+    without a file of its own (nothing to compare with)."""
+    if character.ground is None:
+        return 0.0
+    offset = motion_ground(character, motion) - character.ground
+    return offset if abs(offset) > CONTACT_HEIGHT_M else 0.0
+
+
 @dataclass(frozen=True)
 class LocalFrame:
-    """An example motion's local frame: origin at the base foot's initial position on the ground,
-    z along the initial body orientation (horizontal), y up, x = y × z (right-handed, det = +1)."""
+    """An example motion's local frame: origin at the base foot's initial position on the motion's
+    floor (`ground_offset`: the character's floor unless the file's lies elsewhere), z along the
+    initial body orientation (horizontal), y up, x = y × z (right-handed, det = +1)."""
 
-    origin: np.ndarray  # (3,) metres, y = 0
+    origin: np.ndarray  # (3,) metres, y = the file's floor above the character's
     yaw: float  # radians about +Y, 0 = +Z, positive toward +X
 
     @property
@@ -101,7 +135,7 @@ def local_frame(
     positions = character.transforms(motion, [start])[0][0]
     ankle = positions[character.roles["ankle_l" if base_foot == "left" else "ankle_r"]]
     yaw = facing_yaw(character, positions) if yaw_deg is None else np.radians(yaw_deg)
-    return LocalFrame(origin=np.array([ankle[0], 0.0, ankle[2]]), yaw=float(yaw))
+    return LocalFrame(origin=np.array([ankle[0], ground_offset(character, motion), ankle[2]]), yaw=float(yaw))
 
 
 def character_of(motion: Motion, sample_frames: int = 24) -> Character:

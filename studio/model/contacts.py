@@ -8,6 +8,10 @@ CONTACT_SPEED_M_S, both in the example's local frame (y up); its floor height is
 a low percentile of the point's height over all the example frames, so a skeleton whose ankle
 joint stands 12 cm above the sole is measured from there. One frame of noise neither lifts nor
 plants a foot.
+
+Files need not share a floor (a retarget may put the toe joints at y = 0, another capture the
+soles): `ground_height` measures a file's floor where its feet rest, and the example's local frame
+(model.character.local_frame) stands it on the character's.
 """
 from __future__ import annotations
 
@@ -25,6 +29,21 @@ def floor_heights(points: np.ndarray) -> np.ndarray:
     points: (N, 4, 3) contact point positions (metres, y up) over example frames.
     """
     return np.percentile(points[..., 1], FLOOR_PERCENTILE, axis=0)
+
+
+def ground_height(points: np.ndarray, frame_time: float) -> float:
+    """A motion's floor (metres): the median over its frames of the lowest contact point among those
+    slower than CONTACT_SPEED_M_S (a resting heel or toe), frames with none left out; the lowest
+    point's height over all frames when no point ever rests.
+
+    points: (T, 4, 3) contact point positions (metres, y up), frame_time: seconds per frame.
+    """
+    if len(points) < 3:
+        return float(points[..., 1].min())
+    speed = np.linalg.norm(np.gradient(points, frame_time, axis=0), axis=-1)
+    lowest = np.where(speed < CONTACT_SPEED_M_S, points[..., 1], np.inf).min(axis=1)
+    resting = np.isfinite(lowest)
+    return float(np.median(lowest[resting]) if resting.any() else points[..., 1].min())
 
 
 def planted(points: np.ndarray, floor: np.ndarray) -> np.ndarray:

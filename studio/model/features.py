@@ -91,8 +91,7 @@ class FeatureSpace:
         self.hip_chains = [self._path(self.pelvis, hip) + [hip] for hip in self.hips]
         self.leg_reach = self.lengths.sum(axis=1)  # (2,) the longest hip-ankle distance
         toes = [roles.leg(s)[3] for s in SIDES]
-        self.contact_joints = np.array([j for s, toe in zip(SIDES, toes)
-                                        for j in (self.legs[s][2], self.legs[s][2] if toe is None else toe)])
+        self.contact_joints = character.contact_joints
         self.toe_offsets = np.array([np.zeros(3) if toe is None else self._below(self.legs[s][2], toe)
                                      for s, toe in zip(SIDES, toes)])  # (2, 3) in the ankle's frame
         self.floor = floor_heights(positions[:, self.contact_joints])  # (4,) heel, toe per side

@@ -185,6 +185,18 @@ def _local(character: Character, motion: Motion, clip, frames: np.ndarray, start
     return (*frame.to_local(positions, world), local)
 
 
+def motion_of(project, character: Character, clip_id: str) -> Motion:
+    """The clip's whole file on the character's skeleton, as the build reads it."""
+    return _Motions(project, character)(clip_id)
+
+
+def example_frames(project, character: Character, clip_id: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """An action example's trimmed frames as the build reads them, in its local frame: positions
+    (T, J, 3) metres, world and local rotations (T, J, 3, 3); and its frame time (s)."""
+    clip, motion = project.motion(clip_id), motion_of(project, character, clip_id)
+    return (*_local(character, motion, clip, np.arange(*clip.trim), clip.trim[0]), motion.frame_time)
+
+
 def input_key(examples: list[np.ndarray], count: int, overrides: Mapping[str, int]) -> str:
     """A digest of what a model is built from: its examples' feature vectors, its component count
     and its manual DOFs."""
@@ -241,9 +253,7 @@ def build_project(project, progress: Callable[[float, str], None] | None = None,
     specs = [spec for spec in project.action_models if spec.name not in skipped]
     for spec in specs:
         clips = [project.motion(i) for i in spec.examples]
-        action_samples[spec.name] = [
-            (clip, _local(character, motions(clip.id), clip, np.arange(*clip.trim), clip.trim[0])) for clip in clips
-        ]
+        action_samples[spec.name] = [(clip, example_frames(project, character, clip.id)) for clip in clips]
     if len(pose_samples) < 2:
         raise ModelError(f"pose model: needs at least 2 example poses, has {len(pose_samples)}")
 
@@ -262,12 +272,11 @@ def build_project(project, progress: Callable[[float, str], None] | None = None,
     for i, spec in enumerate(specs):
         report(0.4 + 0.6 * i / max(1, len(specs)), f"building action model {spec.name!r}")
         examples, errors = [], []
-        for clip, (p, w, lrot) in action_samples[spec.name]:
+        for clip, (p, w, lrot, frame_time) in action_samples[spec.name]:
             if clip.key_frame is None:
                 raise ModelError(f"action model {spec.name!r}: motion {clip.id!r} has no key-pose frame")
             f = features.unwrap(features.encode(p, w, lrot))
             errors.append(_round_trip_mm(features, f, p))
-            frame_time = motions(clip.id).frame_time
             examples.append(ActionExample(
                 f, clip.key_frame - clip.trim[0], frame_time,
                 _ground(p[0, features.pelvis]), _ground(p[-1, features.pelvis]),
