@@ -49,9 +49,9 @@ def test_cmu_01_01_joins_the_xia_project_by_its_roles(xia_project, data_dir):
     mapping = check.fit.mapping
     assert check.fit.own == ["missing joints: LeftHandIndex1, RightHandIndex1", "extra joints: LFingers, RFingers"]
     assert all(source == target for _, source, target in mapping.rows())  # the same names, role by role
-    assert mapping.left_out == ["LeftFingerBase", "LFingers", "LThumb", "RightFingerBase", "RFingers", "RThumb"]
-    assert mapping.at_rest == ["LeftFingerBase", "LeftHandIndex1", "LThumb", "RightFingerBase", "RightHandIndex1",
-                               "RThumb"]
+    # the same-named finger joints carry their motion; only the index finger, named otherwise, does not
+    assert mapping.left_out == ["LFingers", "RFingers"]
+    assert mapping.at_rest == ["LeftHandIndex1", "RightHandIndex1"]
     # the same body: the motion lands on the character's skeleton with every carried joint where it was
     UndoStack().push(import_command(xia_project, result.clips))
     character = project_character(xia_project)

@@ -274,3 +274,20 @@ def test_one_skeleton_under_two_motions_maps_as_it_is():
     kept = [j for j, n in enumerate(mapping.source.skeleton.names) if n not in mapping.left_out]
     np.testing.assert_allclose(out.global_positions()[:, kept], _motion(RIGS["cmu"]).global_positions()[:, kept],
                                atol=1e-9)
+
+
+def test_same_named_joints_beyond_the_anchors_follow_the_file():
+    """CMU 01_01 and Xia share every finger joint's name but the index finger's (LFingers /
+    LeftHandIndex1); the 3ds Max CMU names its thumbs LThumb too, under a hand of other joint axes
+    (ZXY, its own rest frames): each same-named joint takes G_target = G_source · A of its hand."""
+    for source_file, target_file in (("xia", "cmu"), ("xia", "cmu_3dsmax")):
+        source, target = _rig(RIGS[source_file]), _rig(RIGS[target_file])
+        mapping = map_roles(source, target)
+        motion = _motion(RIGS[source_file])
+        world_s = motion.global_transforms()[1]
+        world_t = retarget(motion, mapping).global_transforms()[1]
+        names = {target.skeleton.names[t] for t in mapping.named}
+        assert {"LThumb", "RThumb"} <= names and not names & {"LeftHandIndex1", "LFingers"}
+        for t, (s, a) in mapping.named.items():
+            np.testing.assert_allclose(world_t[:, t], world_s[:, s] @ a, atol=1e-9)
+    assert map_roles(_rig(RIGS["xia"]), _rig(RIGS["cmu"])).at_rest == ["LFingers", "RFingers"]

@@ -13,8 +13,12 @@ onto another rig (export); `RoleMap.reversed()` maps back, with the inverse corr
   its source joint's world rotation through its own correction (rig.py frames them too); otherwise, on the spine
   and the neck (Spine, Chest, Neck1), they share the turn Q between their two anchors equally,
   Q^(1/n) each, composing back to the anchors exactly, and elsewhere (a pelvis-to-hip bone, a twist
-  bone) they keep their rest rotation. Joints beyond the anchors (fingers, toe ends, eyes) keep their
-  rest rotation: the source's are `left_out`, the target's `at_rest`.
+  bone) they keep their rest rotation.
+- **Joints beyond the anchors** (fingers, toe ends, eyes): one with the same name on both rigs, under
+  the same-named (or paired) parent, keeps its rotation relative to its parent through the parent's
+  correction A: R_target = Aᵀ · R_source · A, so G_target = G_source · A for it too (CMU 01_01's and
+  Xia's LeftFingerBase, LThumb: the same joints, where only the index finger's name differs). The
+  others keep their rest rotation: the source's are `left_out`, the target's `at_rest`.
 - **The pelvis** moves to the source pelvis' world position times the ratio of the leg lengths
   (thigh + shin, `units.leg_length`), in the target's units; it is written on the pelvis or the
   nearest joint above it with position channels, the joints above it keep their rest transforms.
@@ -97,6 +101,32 @@ class RoleMap:
         return {anchor: on_target[int(parents[chain[0] if chain else self.pairs[anchor][1]])]
                 for anchor, chain in self._target_chains.items()}
 
+    @cached_property
+    def _carried(self) -> dict[int, tuple[int, np.ndarray]]:
+        """Target joint -> (source joint, A) for every joint whose world rotation carries over exactly:
+        the anchors, the joints between them paired one to one."""
+        carried = {t: (src, self.corrections[a]) for a, (src, t) in self.pairs.items()}
+        for anchor, chain in self._target_chains.items():
+            matched = self._source_chains[anchor]
+            if chain and len(matched) == len(chain):
+                carried |= {t: (src, a) for src, t, a in zip(matched, chain, self.between_corrections(anchor))}
+        return carried
+
+    @cached_property
+    def named(self) -> dict[int, tuple[int, np.ndarray]]:
+        """Target joint -> (source joint, A of its parent) for the joints beyond the anchors carried by
+        name (module docstring), parents before children."""
+        source, target = self.source.skeleton, self.target.skeleton
+        carried, named = dict(self._carried), {}
+        above = set(target.ancestors(self.pairs["pelvis"][1]))
+        for t, name in enumerate(target.names):
+            if t in carried or t in above or name not in source.names or target.parents[t] not in carried:
+                continue
+            src, (parent, a) = source.index(name), carried[int(target.parents[t])]
+            if source.parents[src] == parent and src not in {s for s, _ in carried.values()}:
+                carried[t] = named[t] = (src, a)
+        return named
+
     @staticmethod
     def _unused(rig: Rig, joints: list[int], chains: dict[str, list[int]]) -> list[str]:
         kept = set(joints) | {j for chain in chains.values() for j in chain}
@@ -106,12 +136,13 @@ class RoleMap:
     @property
     def left_out(self) -> list[str]:
         """Names of the source joints whose motion is not carried over (fingers, toe ends, unmapped roles)."""
-        return self._unused(self.source, [s for s, _ in self.pairs.values()], self._source_chains)
+        return self._unused(self.source, [s for s, _ in self.pairs.values()] + [s for s, _ in self.named.values()],
+                            self._source_chains)
 
     @property
     def at_rest(self) -> list[str]:
         """Names of the target joints that keep their rest rotation because nothing maps onto them."""
-        return self._unused(self.target, [t for _, t in self.pairs.values()], self._target_chains)
+        return self._unused(self.target, [t for _, t in self.pairs.values()] + list(self.named), self._target_chains)
 
     @cached_property
     def corrections(self) -> dict[str, np.ndarray]:
@@ -186,6 +217,9 @@ def retarget(motion: Motion, mapping: RoleMap) -> Motion:
             local[:, chain + [t]] = rotation_share(turn, 1.0 / (len(chain) + 1))[:, None]
         else:
             local[:, t] = turn
+    for t, (src, a) in mapping.named.items():  # R_target = Aᵀ R_source A
+        parent = source.parents[src]
+        local[:, t] = a.T @ np.swapaxes(world_s[:, parent], -1, -2) @ world_s[:, src] @ a
     translations = np.broadcast_to(target.offsets, (frames, target.num_joints, 3)).copy()
     mover = target.mover(pelvis)
     if mover is None:

@@ -335,7 +335,13 @@ def _turn(start: float, end: float) -> float:
 
 
 def _round_trip_mm(features: FeatureSpace, f: np.ndarray, positions: np.ndarray) -> float:
-    """Max joint error in mm of decode(encode(frame)) over the frames (joints above the pelvis excluded)."""
-    body = [j for j in range(positions.shape[1]) if j not in features.ancestors]
+    """Max joint error in mm of decode(encode(frame)) over the frames, on the joints the features carry:
+    the pelvis, legs and upper body and the joints hanging from them (a finger's base on the hand).
+    Not above the pelvis, nor below a joint they leave at rest (a finger's further joints: CMU 01_01's
+    fingers turn by 31° on average, 22 mm at their tips that no model plays)."""
+    parents = features.character.skeleton.parents
+    carried = set(features.joints) | {j for leg in features.legs.values() for j in leg} | {features.pelvis}
+    body = [j for j in range(positions.shape[1]) if j not in features.ancestors
+            and (j == features.pelvis or parents[j] in carried)]
     decoded = features.decode(f).global_positions
     return float(1000 * np.linalg.norm(decoded[:, body] - positions[:, body], axis=-1).max())

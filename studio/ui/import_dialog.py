@@ -24,6 +24,7 @@ from PySide6.QtWidgets import (
 
 from studio.motion.rig import ANCHORS
 from studio.project import commands
+from studio.project.fitting import listed
 from studio.project.importing import FileCheck, import_motions
 
 from .context import ProjectContext
@@ -54,7 +55,7 @@ class ImportDialog(QDialog):
         self.context, self.checks, self.ok_text = context, list(checks), ok_text
         self._overrides: dict[int, dict[str, str]] = {}  # role fixes of refused files, by index
         self.setWindowTitle("Import motions")
-        self.resize(900, 560)
+        self.resize(1000, 640)
         self.files = QListWidget()
         self.files.setToolTip("The files to import; select one to see how its joints map onto the character")
         self.summary = QLabel()
@@ -72,17 +73,18 @@ class ImportDialog(QDialog):
         detail = QWidget()
         column = QVBoxLayout(detail)
         column.setContentsMargins(0, 0, 0, 0)
-        for widget in (self.summary, self.table, self.left_out):
-            column.addWidget(widget)
-        split = QSplitter()
-        split.addWidget(self.files)
-        split.addWidget(detail)
-        split.setSizes([280, 620])
+        column.addWidget(self.summary)
+        column.addWidget(self.table, 1)  # the roles take the height; the joints left out are listed short
+        column.addWidget(self.left_out)
+        self.split = QSplitter()
+        self.split.addWidget(self.files)
+        self.split.addWidget(detail)
+        self.split.setStretchFactor(1, 1)
         self.buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel)
         self.buttons.accepted.connect(self.accept)
         self.buttons.rejected.connect(self.reject)
         layout = QVBoxLayout(self)
-        layout.addWidget(split, 1)
+        layout.addWidget(self.split, 1)
         row = QHBoxLayout()
         row.addStretch(1)
         row.addWidget(self.buttons)
@@ -90,6 +92,8 @@ class ImportDialog(QDialog):
         self.files.currentRowChanged.connect(self._show)
         self._fill_files()
         self.files.setCurrentRow(0)
+        names = self.files.sizeHintForColumn(0) + 2 * self.files.frameWidth() + 4
+        self.split.setSizes([min(names, self.width() // 2), self.width() - min(names, self.width() // 2)])
 
     def accepted_checks(self) -> list[FileCheck]:
         return [check for check in self.checks if check.clip is not None]
@@ -160,9 +164,10 @@ class ImportDialog(QDialog):
             self.table.setCellWidget(i, 1, choice)
             self.table.setItem(i, 2, QTableWidgetItem(target or "—"))
         if mapping is not None:
-            out = ", ".join(mapping.left_out) or "nothing"
-            rest = ", ".join(mapping.at_rest) or "none"
+            out, rest = listed(mapping.left_out) or "nothing", listed(mapping.at_rest) or "none"
             self.left_out.setText(f"Left out of the file: {out}.\nThe character's joints kept at rest: {rest}.")
+            self.left_out.setToolTip(f"Left out of the file: {', '.join(mapping.left_out) or 'nothing'}.\n"
+                                     f"The character's joints kept at rest: {', '.join(mapping.at_rest) or 'none'}.")
 
 
 def edit_roles(context: ProjectContext, motion_id: str, parent: QWidget | None = None) -> ImportDialog:

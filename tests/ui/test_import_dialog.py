@@ -47,9 +47,8 @@ def test_a_cmu_file_is_shown_mapped_and_imported_with_a_fixed_role(window, qtbot
     assert combo.currentText() == "LeftHand (found)"
     assert choice.table.item(hand, 2).text() == "LeftHand"
     assert choice.left_out.text() == (
-        "Left out of the file: LeftFingerBase, LFingers, LThumb, RightFingerBase, RFingers, RThumb.\n"
-        "The character's joints kept at rest: LeftFingerBase, LeftHandIndex1, LThumb, RightFingerBase, "
-        "RightHandIndex1, RThumb.")
+        "Left out of the file: LFingers, RFingers.\n"  # the same-named finger joints are mapped
+        "The character's joints kept at rest: LeftHandIndex1, RightHandIndex1.")
     qtbot.waitExposed(choice)
     choice.grab().save(os.environ.get("STUDIO_SCREENSHOT_DIR", str(xia_folder)) + "/import_dialog.png")
     with qtbot.waitSignal(choice.rechecked):
@@ -79,6 +78,12 @@ def test_another_body_is_refused_with_its_reason_and_cancel_changes_nothing(wind
                                                               "✓ cmu-3dsmax_131_03.bvh — mapped by joint roles"]
     assert "its body differs from the character's: the spine (mixamorig:Hips → mixamorig:Spine2) is 0.426" \
         in choice.summary.text()
+    # readable: every file's line whole in the list, and Mixamo's 42 joints left out kept short (all in
+    # the tooltip), so the roles' table keeps the height for at least 14 of its 20 roles
+    qtbot.waitExposed(choice)
+    assert choice.files.sizeHintForColumn(0) <= choice.files.viewport().width()
+    assert "and 27 more." in choice.left_out.text() and "mixamorig:RightHandPinky3" in choice.left_out.toolTip()
+    assert choice.table.viewport().height() >= 14 * choice.table.rowHeight(0)
     choice.files.setCurrentRow(1)
     assert choice.table.cellWidget(_row(choice, "neck"), 1).currentText() == "lowerneck (found)"
     assert choice.buttons.button(QDialogButtonBox.StandardButton.Ok).text() == "Import 1 motion(s)"
@@ -91,8 +96,8 @@ def test_joint_roles_of_an_imported_motion_are_fixed_later_and_undone(window, qt
     _dialog(window, qtbot, [data_dir / CMU]).accept()
     project = window.context.project
     assert window.context.current_motion == "01_01" and project.motion("01_01").joint_roles == {}
-    finger = window.context.character.skeleton.index("LeftHandIndex1")  # under the character's hand, at rest
-    before = window.context.positions("01_01")[:, finger]
+    hand = window.context.character.skeleton.index("LeftHand")
+    before = window.context.motion("01_01").global_transforms()[1][:, hand]
     panel = window.motion_panel
     assert panel.roles_button.isEnabled()
     panel.roles_button.click()
@@ -105,8 +110,10 @@ def test_joint_roles_of_an_imported_motion_are_fixed_later_and_undone(window, qt
     ok.click()
     assert project.motion("01_01").joint_roles == {"hand_l": "LeftFingerBase"}
     assert window.undo_action.text() == "Undo Set joint for hand_l in 01_01"
-    after = window.context.positions("01_01")[:, finger]
-    assert 1000 * np.abs(after - before).max() > 5  # mm: the character's hand turns as the file's finger base
+    after = window.context.motion("01_01").global_transforms()[1][:, hand]
+    turn = np.degrees(np.arccos(np.clip((np.trace(np.swapaxes(before, -1, -2) @ after, axis1=-2, axis2=-1) - 1) / 2,
+                                        -1, 1)))
+    assert turn.mean() > 20  # the character's hand turns as the file's finger base (31° from the hand on average)
     window.undo_action.trigger()
     assert project.motion("01_01").joint_roles == {}
 
