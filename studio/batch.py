@@ -104,6 +104,9 @@ def perform(project: Path, stream: Path, output: Path | None, report: bool, vmc:
             if not frames:
                 raise ValueError(f"{stream}: no hand frames in it ({stats.malformed} of {stats.messages} "
                                  "message(s) malformed)")
+            missing = _missing_hands(stream, frames)
+            if missing:
+                print(f"studio perform: warning: {missing}", file=sys.stderr)
             take = perform_hands(controller, frames, built.hand_driver(controller))
         motion = take.to_motion(built.character, fps or built.capture_fps) if output or report else None
         if output is not None:
@@ -125,6 +128,18 @@ def perform(project: Path, stream: Path, output: Path | None, report: bool, vmc:
             result["input"] = {k: v for k, v in vars(stats).items()}
         print(json.dumps(result, indent=2))
     return 0
+
+
+def _missing_hands(stream: Path, frames: list) -> str:
+    """Why a hand stream cannot act (no hand at all, or never the left one, which picks and pushes the
+    actions), in one line; empty when both hands appear."""
+    lefts, rights = sum(f.left is not None for f in frames), sum(f.right is not None for f in frames)
+    if not lefts and not rights:
+        return f"{stream}: no hand in any of its {len(frames)} frame(s): the character stays in its idle pose"
+    if not lefts:
+        return (f"{stream}: the left hand never appears in its {len(frames)} frame(s) (the right in {rights}): "
+                "no action can be played, the right hand only poses the character")
+    return ""
 
 
 def _message(error: Exception) -> str:

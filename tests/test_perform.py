@@ -111,10 +111,18 @@ def test_a_real_recording_pushed_forward_plays_an_action_through(small_built, da
     assert sum(a["completed"] for a in report["actions"].values()) >= 1
 
 
-def test_bad_input_is_a_clear_error(small_project, tmp_path, capsys):
-    stream = _controls_file(tmp_path / "bad.jsonl", [{"dt": 0.1}, {"dt": 0.1, "theta": [3.0]}])
-    assert main(["perform", str(small_project), "--input", str(stream)]) == 1
-    assert "bad.jsonl:2" in capsys.readouterr().err
+def test_bad_input_is_a_clear_error(small_project, small_built, tmp_path, capsys):
+    """One line: the file, the line, the field and what it must be (the project's k for theta)."""
+    k = small_built.pose.k
+    for step, error in (({"dt": 0.1, "theta": [3.0]}, f"theta: expected a list of at most {k} numbers in [-1, 1] "
+                                                      "(the pose model's components), got [3.0]"),
+                        ({"dt": 0.1, "theta": [0.0] * (k + 2)}, f"theta: expected a list of at most {k} numbers "
+                                                                f"in [-1, 1] (the pose model's components), got "
+                                                                f"{k + 2} values"),
+                        ({"dt": 0.1, "t": "0.5"}, 't: expected a number in [-1, 1], got "0.5"')):
+        stream = _controls_file(tmp_path / "bad.jsonl", [{"dt": 0.1}, step])
+        assert main(["perform", str(small_project), "--input", str(stream)]) == 1
+        assert capsys.readouterr().err == f"studio perform: {stream}:2: {error}\n"
 
 
 def test_a_hand_stream_recorded_by_studio_replays_the_same_take(small_project, data_dir, tmp_path, capsys):
@@ -130,3 +138,21 @@ def test_a_hand_stream_recorded_by_studio_replays_the_same_take(small_project, d
         runs.append(bvh.load(out).global_positions())
     assert abs(runs[0].shape[0] - 1 - 30 * (frames[199].timestamp - frames[0].timestamp)) <= 0.5
     assert np.array_equal(runs[0], runs[1])  # deterministic re-performance
+
+
+def test_a_recording_without_a_left_hand_warns_that_no_action_can_play(small_project, data_dir, tmp_path, capsys):
+    grab = data_dir / "hands/leapjs-playback/grab.json"  # one right hand, 374 frames
+    assert main(["perform", str(small_project), "--input", str(grab)]) == 0
+    err = capsys.readouterr().err.splitlines()
+    assert err[0] == (f"studio perform: warning: {grab}: the left hand never appears in its 374 frame(s) (the right "
+                      "in 374): no action can be played, the right hand only poses the character")
+    recording = json.loads(grab.read_text())  # the same frames with their hands taken out
+    for frame in recording["frames"]:
+        frame["hands"], frame["pointables"] = [], []
+    empty = tmp_path / "no-hands.json"
+    empty.write_text(json.dumps(recording))
+    assert main(["perform", str(small_project), "--input", str(empty)]) == 0
+    assert capsys.readouterr().err.splitlines()[0] == (
+        f"studio perform: warning: {empty}: no hand in any of its 374 frame(s): the character stays in its idle pose")
+    assert main(["perform", str(small_project), "--input", str(data_dir / CLAPS)]) == 0  # both hands: no warning
+    assert "warning" not in capsys.readouterr().err
