@@ -39,13 +39,17 @@ def test_round_trips_controls_to_dict(tmp_path):
 @pytest.mark.parametrize(
     "line, message",
     [
-        ('{"dt": 0.1, "theta": [1.5]}', r"\[-1, 1\]"),
+        ('{"dt": 0.1, "theta": [1.5]}', r"theta: expected a list of at most 1 numbers in \[-1, 1\] \(the pose "
+                                        r"model's components\), got \[1.5\]$"),
         ('{"theta": [0.1]}', "missing dt"),
-        ('{"dt": -0.1}', "dt must be"),
-        ('{"dt": 0.1, "s": [0.1]}', "expected 2 values"),
-        ('{"dt": 0.1, "phi": [NaN]}', "finite"),
-        ('{"dt": 0.1, "theta": "up"}', "theta must be a list"),
-        ('{"dt": 0.1, "execute": 1}', "execute"),
+        ('{"dt": -0.1}', "dt: expected a number of seconds >= 0, got -0.1$"),
+        ('{"dt": "0.1"}', 'dt: expected a number of seconds >= 0, got "0.1"$'),
+        ('{"dt": 0.1, "s": [0.1]}', r"s: expected a list of 2 numbers in \[-1, 1\], got \[0.1\]$"),
+        ('{"dt": 0.1, "phi": [NaN]}', r"phi: .*, got \[NaN\]$"),
+        ('{"dt": 0.1, "theta": "up"}', 'theta: .*, got "up"$'),
+        ('{"dt": 0.1, "t": "fast"}', r'^[^ ]*:3: t: expected a number in \[-1, 1\], got "fast"$'),
+        ('{"dt": 0.1, "t": true}', r"t: expected a number in \[-1, 1\], got true$"),
+        ('{"dt": 0.1, "execute": 1}', "execute: expected true or false, got 1$"),
         ('{"dt": 0.1, "speed": 2}', "unknown keys"),
         ('{"dt": 0.1,', "Expecting"),
         ("[0.1]", "JSON object"),
@@ -60,7 +64,8 @@ def test_a_bad_line_names_the_file_and_line(tmp_path, line, message):
 
 def test_too_long_a_list_for_the_model_is_refused(tmp_path):
     path = write(tmp_path, ['{"dt": 0.0, "theta": [0, 0, 0, 0]}'])
-    with pytest.raises(ValueError, match=r"script.jsonl:1: theta has 4 values, more than 3"):
+    with pytest.raises(ValueError, match=r"script.jsonl:1: theta: expected a list of at most 3 numbers in \[-1, 1\] "
+                                         r"\(the pose model's components\), got 4 values$"):
         read_controls_jsonl(path, k=3)
 
 

@@ -12,8 +12,8 @@ from studio.runtime.leap import LeapFormatError, read_recording
 DEEP = "[" * 5000 + "]" * 5000
 LINES = [
     ("deep", DEEP, "not readable: nested deeper than 64 lists and objects"),
-    ("400 digits", '{"dt": ' + "9" * 400 + ', "t": ' + "9" * 400 + "}", "a 400-digit integer is too long for a number"),
-    ("5,000 digits", '{"dt": ' + "9" * 5000 + ', "t": ' + "9" * 5000 + "}", "a 5000-digit integer is too long"),
+    ("400 digits", '{"dt": ' + "9" * 400 + ', "t": ' + "9" * 400 + "}", "dt: expected a number of seconds >= 0, got a 400-digit integer"),
+    ("5,000 digits", '{"dt": ' + "9" * 5000 + ', "t": ' + "9" * 5000 + "}", "dt: expected a number of seconds >= 0, got a 5000-digit integer"),
     ("not UTF-8", b'{"dt": 0.1, "t": 0.5, "x": "\xff"}', "'utf-8' codec can't decode byte 0xff in position 28"),
 ]
 
@@ -37,7 +37,8 @@ def test_a_controls_line_with_phi_not_a_list_is_named(tmp_path):
     """Found by scripts/fuzz.py: "phi": 1.5 raised TypeError from len()."""
     path = tmp_path / "c.jsonl"
     path.write_text('{"dt": 0.1}\n{"dt": 0.1, "phi": 1.5}\n')
-    with pytest.raises(ValueError, match=rf"^{path}:2: phi must be a list$"):
+    with pytest.raises(ValueError, match=rf"^{path}:2: phi: expected a list of at most 0 numbers in \[-1, 1\] "
+                                         rf"\(the action models' components\), got 1.5$"):
         read_controls_jsonl(path)
 
 

@@ -107,12 +107,44 @@ class Controls:
 _KEYS = {"dt", "theta", "phi", "t", "s", "execute"}
 
 
-def _padded(values, size: int, name: str) -> list:
-    if not isinstance(values, list):
-        raise ValueError(f"{name} must be a list")
-    if len(values) > size:
-        raise ValueError(f"{name} has {len(values)} values, more than {size}")
-    return values + [0.0] * (size - len(values))
+def _control(value) -> bool:
+    """A JSON number in [-1, 1] (true/false are no numbers; NaN fails the comparison)."""
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and -1.0 <= value <= 1.0
+
+
+def _shown(value) -> str:
+    """A field's value as the file has it, cut to 60 characters."""
+    try:
+        text = json.dumps(value)
+    except (TypeError, ValueError):
+        text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _field_error(row: dict, k: int, n_phi: int) -> str:
+    """The first field of a controls line that is not what it must be, as "name: expected ..., got
+    ..."; empty when every field is."""
+    sizes = {"theta": (k, "the pose model's components"), "phi": (n_phi, "the action models' components")}
+    for name, value in row.items():
+        got = _shown(value)
+        if name in sizes:
+            size, whose = sizes[name]
+            ok = isinstance(value, list) and len(value) <= size and all(map(_control, value))
+            expected = f"a list of at most {size} numbers in [-1, 1] ({whose})"
+            got = f"{len(value)} values" if isinstance(value, list) and len(value) > size else got
+        elif name == "dt":
+            ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) and value >= 0
+            expected = "a number of seconds >= 0"
+        elif name == "t":
+            ok, expected = _control(value), "a number in [-1, 1]"
+        elif name == "s":
+            ok = isinstance(value, list) and len(value) == 2 and all(map(_control, value))
+            expected = "a list of 2 numbers in [-1, 1]"
+        else:
+            ok, expected = isinstance(value, bool), "true or false"
+        if not ok:
+            return f"{name}: expected {expected}, got {got}"
+    return ""
 
 
 def read_controls_jsonl(
@@ -124,7 +156,7 @@ def read_controls_jsonl(
     "s": [x, y], "execute": bool}; only dt is required (the rest default to zero / false),
     values in [-1, 1], blank lines are skipped. theta and phi are padded with zeros to k and n_phi
     (default: the longest list in the file). Returns [(dt, Controls), ...].
-    A bad line raises ValueError naming the file and the line number.
+    A bad line raises ValueError naming the file, the line number, the field and what it must be.
     """
     path = Path(path)
     rows: list[tuple[int, dict]] = []
@@ -141,32 +173,23 @@ def read_controls_jsonl(
                     raise ValueError(f"unknown keys {sorted(unknown)}")
                 if "dt" not in row:
                     raise ValueError("missing dt")
-                for key in ("theta", "phi"):
-                    if not isinstance(row.get(key, []), list):
-                        raise ValueError(f"{key} must be a list")
             except ValueError as error:
                 raise ValueError(f"{path}:{number}: {error}") from None
             rows.append((number, row))
-    if k is None:
-        k = max((len(row.get("theta", [])) for _, row in rows), default=0)
-    if n_phi is None:
-        n_phi = max((len(row.get("phi", [])) for _, row in rows), default=0)
+    def longest(key: str) -> int:
+        return max((len(row[key]) for _, row in rows if isinstance(row.get(key), list)), default=0)
+
+    k = longest("theta") if k is None else k
+    n_phi = longest("phi") if n_phi is None else n_phi
     steps = []
     for number, row in rows:
-        try:
-            dt = float(row["dt"])
-            if not math.isfinite(dt) or dt < 0:
-                raise ValueError(f"dt must be a finite number >= 0, got {row['dt']!r}")
-            controls = Controls(
-                theta=_padded(row.get("theta", []), k, "theta"),
-                phi=_padded(row.get("phi", []), n_phi, "phi"),
-                t=row.get("t", 0.0),
-                s=row.get("s", [0.0, 0.0]),
-                execute=row.get("execute", False),
-            )
-        except (TypeError, ValueError) as error:
-            raise ValueError(f"{path}:{number}: {error}") from None
-        steps.append((dt, controls))
+        error = _field_error(row, k, n_phi)
+        if error:
+            raise ValueError(f"{path}:{number}: {error}")
+        theta, phi = row.get("theta", []), row.get("phi", [])
+        steps.append((float(row["dt"]), Controls(
+            theta=theta + [0.0] * (k - len(theta)), phi=phi + [0.0] * (n_phi - len(phi)), t=row.get("t", 0.0),
+            s=row.get("s", [0.0, 0.0]), execute=row.get("execute", False))))
     return steps
 
 
