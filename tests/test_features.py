@@ -111,3 +111,16 @@ def test_straight_knee_keeps_its_swivel(bandai):
         straight = space.decode(f)
         again = space.encode(straight.global_positions[None], straight.global_rotations[None], straight.local_rotations[None])[0]
         assert again[space.layout["knee_l_swivel"]][0] == pytest.approx(swivel, abs=1e-6)
+
+
+def test_feature_euler_angles_are_scipys_yzx_on_every_joint_of_every_frame(bandai):
+    """The decode's own Euler formulas (no scipy per call) against scipy's, on the feature angles
+    of real poses."""
+    from studio.model.features import _from_euler, _to_euler
+
+    _, space, positions, world, local = bandai
+    f = space.encode(positions[::5], world[::5], local[::5])
+    angles = f[:, space.angle_columns].reshape(-1, 3)
+    matrices = Rotation.from_euler("YZX", angles).as_matrix()
+    np.testing.assert_allclose(_from_euler(angles), matrices, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(_to_euler(matrices), Rotation.from_matrix(matrices).as_euler("YZX"), rtol=0, atol=1e-12)

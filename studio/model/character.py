@@ -64,8 +64,13 @@ def yaw_matrix(yaw: float | np.ndarray) -> np.ndarray:
     """Rotation about +Y by `yaw` radians: (3, 3), or (N, 3, 3) for an array (0 = facing +Z)."""
     if np.ndim(yaw) == 0:
         return _yaw_matrix(float(yaw)).copy()
-    angles = np.reshape(yaw, (-1, 1))
-    return Rotation.from_euler("Y", angles).as_matrix().reshape(np.shape(yaw) + (3, 3))
+    yaw = np.asarray(yaw, dtype=float)
+    out = np.zeros(yaw.shape + (9,))
+    out[..., 0] = out[..., 8] = np.cos(yaw)
+    out[..., 2] = np.sin(yaw)
+    out[..., 6] = -out[..., 2]
+    out[..., 4] = 1.0
+    return out.reshape(yaw.shape + (3, 3))
 
 
 @lru_cache(maxsize=64)

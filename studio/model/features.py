@@ -32,13 +32,43 @@ FORWARD = np.array([0.0, 0.0, 1.0])
 
 
 def _to_euler(matrices: np.ndarray) -> np.ndarray:
-    flat = Rotation.from_matrix(matrices.reshape(-1, 3, 3)).as_euler(EULER)
-    return flat.reshape(matrices.shape[:-2] + (3,))
+    """(..., 3, 3) -> (..., 3) angles (a, b, c) of R = Ry(a) Rz(b) Rx(c): R[1, 0] = sin b,
+    R[0, 0] = cos a cos b, R[2, 0] = −sin a cos b, R[1, 1] = cos b cos c, R[1, 2] = −cos b sin c
+    (scipy's as_euler("YZX") within 1e-14 away from b = ±90°, which feature angles never near)."""
+    m = matrices.reshape(matrices.shape[:-2] + (9,))
+    sines = m.take(_EULER_SINES, axis=-1) * _EULER_SIGNS  # sin a cos b, sin b, sin c cos b
+    cosines = m.take(_EULER_COSINES, axis=-1)  # cos a cos b, (cos b), cos b cos c
+    cosines[..., 1] = np.sqrt(cosines[..., 0] * cosines[..., 0] + sines[..., 0] * sines[..., 0])
+    return np.arctan2(sines, cosines)
+
+
+_EULER_SINES, _EULER_SIGNS, _EULER_COSINES = np.array([6, 3, 5]), np.array([-1.0, 1.0, -1.0]), np.array([0, 0, 4])
+
+
+def _elementary(axis: int) -> np.ndarray:
+    """(3, 3, 3) the rotation about coordinate `axis` as cos · [0] + sin · [1] + 1 · [2]."""
+    i, j = [k for k in range(3) if k != axis]
+    terms = np.zeros((3, 3, 3))
+    terms[0, i, i] = terms[0, j, j] = 1.0
+    terms[1, j, i], terms[1, i, j] = (1.0, -1.0) if axis != 1 else (-1.0, 1.0)
+    terms[2, axis, axis] = 1.0
+    return terms
+
+
+_EULER_TERMS = np.einsum("pik,qkl,rlj->pqrij", _elementary(1), _elementary(2), _elementary(0)).reshape(27, 9)
+"""Ry(a) Rz(b) Rx(c) is linear in each of (cos, sin, 1) of a, b and c: its entries are these
+coefficients (0 or ±1, at most two terms an entry) times the 27 products of those factors."""
 
 
 def _from_euler(angles: np.ndarray) -> np.ndarray:
-    flat = Rotation.from_euler(EULER, angles.reshape(-1, 3)).as_matrix()
-    return flat.reshape(angles.shape[:-1] + (3, 3))
+    """(..., 3) angles (a, b, c) -> (..., 3, 3) R = Ry(a) Rz(b) Rx(c), intrinsic YZX: one cos and
+    one sin of all the angles, their products, one matrix product with _EULER_TERMS."""
+    trig = np.empty(angles.shape + (3,))  # (..., angle, [cos, sin, 1])
+    np.cos(angles, out=trig[..., 0])
+    np.sin(angles, out=trig[..., 1])
+    trig[..., 2] = 1.0
+    products = trig[..., 0, :, None, None] * trig[..., 1, None, :, None] * trig[..., 2, None, None, :]
+    return (products.reshape(angles.shape[:-1] + (27,)) @ _EULER_TERMS).reshape(angles.shape[:-1] + (3, 3))
 
 
 def _mean_rotation(matrices: np.ndarray) -> np.ndarray:
@@ -85,8 +115,8 @@ class FeatureSpace:
         self.hips, self.knees, self.ankles = (np.array([self.legs[s][i] for s in SIDES]) for i in range(3))
         self.hip_parents = skeleton.parents[self.hips]
         self.lengths = np.array([self.bone[s] for s in SIDES])  # (2, 2) thigh, shin
-        self.leg_frames = [bone_frame(offsets[joints], np.array([self.knee_forward[s][i] for s in SIDES]))[0]
-                           for i, joints in enumerate((self.knees, self.ankles))]
+        self.leg_frames = np.stack([bone_frame(offsets[joints], np.array([self.knee_forward[s][i] for s in SIDES]))[0]
+                                    for i, joints in enumerate((self.knees, self.ankles))])[:, None]  # (2, 1, 2, 3, 3) thigh, shin
         self.ref_ankles = np.stack([self.ref_ankle[s] for s in SIDES])
         self.hip_chains = [self._path(self.pelvis, hip) + [hip] for hip in self.hips]
         self.leg_reach = self.lengths.sum(axis=1)  # (2,) the longest hip-ankle distance
@@ -106,12 +136,22 @@ class FeatureSpace:
             self.layout[f"knee_{s}_swivel"] = slice(18 + i, 19 + i)
         self.layout["joint_rotations"] = slice(20, 20 + n)
         self.size = 20 + n
+        # what every decode needs, built once: the angles' columns (pelvis, feet, joints), each
+        # joint's transform to its parent at rest, [rest rotation | bone offset; 0 0 0 1]
+        self.angle_columns = np.r_[3:6, 9:12, 15:18, 20:self.size]
+        self.ankle_columns = np.r_[6:9, 12:15]
+        self.foot_angle_columns = np.r_[9:12, 15:18]
+        self.rest_links = np.zeros((skeleton.num_joints, 4, 4))
+        self.rest_links[:, :3, :3], self.rest_links[:, :3, 3], self.rest_links[:, 3, 3] = self.rest_local, offsets, 1.0
+        self.leg_children = np.concatenate([self.hips, self.knees, self.ankles])
+        self.leg_parents = np.concatenate([self.hip_parents, self.hips, self.knees])
 
-    def _levels(self, joints: list[int]) -> list[np.ndarray]:
-        """`joints` grouped by depth in the hierarchy (parents before children), so each group's
-        forward kinematics is one batched step."""
+    def _levels(self, joints: list[int]) -> list[tuple[np.ndarray, np.ndarray]]:
+        """`joints` grouped by depth in the hierarchy (parents before children), with their
+        parents, so each group's forward kinematics is one batched step."""
         depth = {j: len(self._path(-1, j)) for j in joints}
-        return [np.array([j for j in joints if depth[j] == d]) for d in sorted(set(depth.values()))]
+        levels = [np.array([j for j in joints if depth[j] == d]) for d in sorted(set(depth.values()))]
+        return [(level, self.character.skeleton.parents[level]) for level in levels]
 
     def _path(self, top: int, joint: int) -> list[int]:
         """Joints strictly between `top` and `joint` on the chain (top = -1: the whole chain)."""
@@ -179,18 +219,22 @@ class FeatureSpace:
     # ------------------------------------------------------------------ decode
     def decode(self, f: np.ndarray, position=(0.0, 0.0, 0.0), yaw: float = 0.0) -> Pose:
         """Poses from feature vectors (N, D) or (D,), placed at the character's position (3,)
-        metres and heading `yaw` radians; legs rebuilt by two-bone IK (METHOD §3)."""
+        metres and heading `yaw` radians; legs rebuilt by two-bone IK (METHOD §3).
+
+        Each joint's transform to the world is the 4×4 [R | p; 0 0 0 1] = its parent's times its
+        link [local rotation | bone offset], one matrix product per level of the hierarchy."""
         single = f.ndim == 1
         f = np.atleast_2d(f)
-        n, skeleton = f.shape[0], self.character.skeleton
+        n, parents = f.shape[0], self.character.skeleton.parents
         offsets = self.character.rest_translations
-        parents = skeleton.parents
-        rotations = _from_euler(np.concatenate([f[:, 3:6], f[:, 9:12], f[:, 15:18], f[:, 20:]], axis=1).reshape(n, -1, 3))
+        rotations = _from_euler(f[:, self.angle_columns].reshape(n, -1, 3))
         deltas = rotations[:, :3]
-        local = np.broadcast_to(self.rest_local, (n,) + self.rest_local.shape).copy()
+        links = np.empty((n,) + self.rest_links.shape)
+        links[:] = self.rest_links
+        local = links[..., :3, :3]
         local[:, self.joints] = self.rest_local[self.joints] @ rotations[:, 3:]
-        positions = np.zeros((n, skeleton.num_joints, 3))
-        world = np.zeros((n, skeleton.num_joints, 3, 3))
+        transforms = links.copy()  # every joint's rows are set below; the last, [0 0 0 1], is the links'
+        positions, world = transforms[..., :3, 3], transforms[..., :3, :3]
 
         if self.ancestors:  # the ground node follows the body: under the pelvis, turned with it
             heading = yaw_matrix(self.heading(deltas[:, 0]))
@@ -206,11 +250,12 @@ class FeatureSpace:
         parent = parents[self.pelvis]
         local[:, self.pelvis] = pelvis_rot if parent < 0 else world[:, parent].swapaxes(-1, -2) @ pelvis_rot
 
-        self._chain(self.above_legs, positions, world, local)
-        self._solve_legs(f, deltas, positions, world, local)
-        self._chain(self.below_legs, positions, world, local)
-        world, positions = self._place(world, positions, position, yaw)
-        pose = Pose(positions, world, local)
+        self._chain(self.above_legs, transforms, links)
+        self._solve_legs(f, deltas, transforms, links)
+        self._chain(self.below_legs, transforms, links)
+        placed = self._placement(position, yaw) @ transforms
+        pose = Pose(np.ascontiguousarray(placed[..., :3, 3]), np.ascontiguousarray(placed[..., :3, :3]),
+                    np.ascontiguousarray(local))
         return pose[0] if single else pose
 
     @staticmethod
@@ -220,53 +265,49 @@ class FeatureSpace:
         hip_line = pelvis_deltas[:, :, 0]
         return np.arctan2(-hip_line[:, 2], hip_line[:, 0])
 
-    def _chain(self, levels, positions, world, local) -> None:
+    @staticmethod
+    def _chain(levels, transforms, links) -> None:
         """Forward kinematics of joint groups (from `_levels`) from their parents' world transforms."""
-        parents, offsets = self.character.skeleton.parents, self.character.rest_translations
-        for joints in levels:
-            p = parents[joints]
-            world[:, joints] = world[:, p] @ local[:, joints]
-            positions[:, joints] = positions[:, p] + np.einsum("njab,jb->nja", world[:, p], offsets[joints])
+        for joints, parents in levels:
+            transforms[:, joints] = transforms[:, parents] @ links[:, joints]
 
-    def _solve_legs(self, f, deltas, positions, world, local) -> None:
+    def _solve_legs(self, f, deltas, transforms, links) -> None:
         """Both legs by one batched two-bone IK: hips from their parents, knees by the swivel,
         ankles at the (clamped) foot targets with the feet's orientations."""
         n = f.shape[0]
         offsets = self.character.rest_translations
-        hips, knees, ankles, parents = self.hips, self.knees, self.ankles, self.hip_parents
-        positions[:, hips] = positions[:, parents] + np.einsum("nkab,kb->nka", world[:, parents], offsets[hips])
-        down = np.repeat(deltas[:, 0] @ DOWN, 2, axis=0)
-        forward = np.repeat(deltas[:, 0] @ FORWARD, 2, axis=0)
-        hip = positions[:, hips].reshape(-1, 3)
-        targets = np.stack([f[:, 6:9], f[:, 12:15]], axis=1).reshape(-1, 3)
-        thigh, shin = np.tile(self.lengths[:, 0], n), np.tile(self.lengths[:, 1], n)
-        knee, ankle, bend = solve_knee(hip, targets, f[:, 18:20].reshape(-1), thigh, shin, down, forward)
-        rest_thigh = (world[:, parents] @ self.rest_local[hips]).reshape(-1, 3, 3)
-        thigh_frame, shin_frame = (np.tile(frame, (n, 1, 1)) for frame in self.leg_frames)
-        thigh_rot = aim_rotation(rest_thigh, thigh_frame, knee - hip, bend)
-        rest_shin = thigh_rot @ np.tile(self.rest_local[knees], (n, 1, 1))
-        shin_rot = aim_rotation(rest_shin, shin_frame, ankle - knee, bend)
-        world[:, hips] = thigh_rot.reshape(n, 2, 3, 3)
-        world[:, knees] = shin_rot.reshape(n, 2, 3, 3)
+        hips, knees, ankles = self.hips, self.knees, self.ankles
+        positions, world = transforms[..., :3, 3], transforms[..., :3, :3]
+        transforms[:, hips] = transforms[:, self.hip_parents] @ links[:, hips]  # the hips, their thighs at rest
+        rest_thigh, hip = world[:, hips], positions[:, hips]
+        pelvis = deltas[:, 0, None]  # (n, 1, 3, 3): R·DOWN and R·FORWARD are its columns
+        down, forward = -pelvis[..., :, 1], pelvis[..., :, 2]
+        targets = f[:, self.ankle_columns].reshape(n, 2, 3)
+        knee, ankle, bend = solve_knee(hip, targets, f[:, 18:20], self.lengths[:, 0], self.lengths[:, 1], down, forward)
+        aimed, defined = aim_rotation(self.leg_frames, np.stack([knee - hip, ankle - knee]), bend)
+        thigh_rot = np.where(defined[0][..., None, None], aimed[0], rest_thigh)
+        shin_rot = np.where(defined[1][..., None, None], aimed[1], thigh_rot @ self.rest_local[knees])
+        world[:, hips], world[:, knees] = thigh_rot, shin_rot
         world[:, ankles] = deltas[:, 1:3] @ self.ref_ankles
-        positions[:, knees] = positions[:, hips] + np.einsum("nkab,kb->nka", world[:, hips], offsets[knees])
-        positions[:, ankles] = positions[:, knees] + np.einsum("nkab,kb->nka", world[:, knees], offsets[ankles])
-        for child, par in ((hips, parents), (knees, hips), (ankles, knees)):
-            local[:, child] = world[:, par].swapaxes(-1, -2) @ world[:, child]
+        knee = hip + np.einsum("nkab,kb->nka", thigh_rot, offsets[knees])
+        positions[:, knees] = knee
+        positions[:, ankles] = knee + np.einsum("nkab,kb->nka", shin_rot, offsets[ankles])
+        links[:, self.leg_children, :3, :3] = np.swapaxes(world[:, self.leg_parents], -1, -2) @ world[:, self.leg_children]
 
     # ------------------------------------------------------------------ feet and reach
     def feet(self, f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Ankle positions (N, 2, 3) and foot (ankle) rotations (N, 2, 3, 3) of feature vectors
         (N, D), in their frame."""
-        rotations = _from_euler(np.stack([f[:, 9:12], f[:, 15:18]], axis=1)) @ self.ref_ankles
-        return np.stack([f[:, 6:9], f[:, 12:15]], axis=1), rotations
+        n = f.shape[0]
+        rotations = _from_euler(f[:, self.foot_angle_columns].reshape(n, 2, 3)) @ self.ref_ankles
+        return f[:, self.ankle_columns].reshape(n, 2, 3), rotations
 
     def with_feet(self, f: np.ndarray, ankles: np.ndarray, rotations: np.ndarray) -> np.ndarray:
         """Feature vectors (N, D) with the feet (as `feet` gives them) replaced."""
         f = np.array(f, dtype=float)
-        f[:, 6:9], f[:, 12:15] = ankles[:, 0], ankles[:, 1]
-        euler = _to_euler(rotations @ np.swapaxes(self.ref_ankles, -1, -2))
-        f[:, 9:12], f[:, 15:18] = euler[:, 0], euler[:, 1]
+        n = f.shape[0]
+        f[:, self.ankle_columns] = ankles.reshape(n, 6)
+        f[:, self.foot_angle_columns] = _to_euler(rotations @ np.swapaxes(self.ref_ankles, -1, -2)).reshape(n, 6)
         return f
 
     def contact_points(self, f: np.ndarray) -> np.ndarray:
@@ -279,16 +320,15 @@ class FeatureSpace:
         """(N, 2, 3) the hip joints of feature vectors (N, D): the pelvis and the bones to each hip."""
         offsets = self.character.rest_translations
         pelvis_rotation = _from_euler(f[:, 3:6]) @ self.ref_pelvis
-        hips = []
-        for chain in self.hip_chains:
+        hips = np.empty((f.shape[0], 2, 3))
+        for i, chain in enumerate(self.hip_chains):
             position, rotation = f[:, 0:3], pelvis_rotation
-            for j in chain:
+            for j in chain[:-1]:
                 position = position + rotation @ offsets[j]
-                if j != chain[-1]:
-                    k = self.joints.index(j)
-                    rotation = rotation @ self.rest_local[j] @ _from_euler(f[:, 20 + 3 * k: 23 + 3 * k])
-            hips.append(position)
-        return np.stack(hips, axis=1)
+                k = self.joints.index(j)
+                rotation = rotation @ self.rest_local[j] @ _from_euler(f[:, 20 + 3 * k: 23 + 3 * k])
+            hips[:, i] = position + rotation @ offsets[chain[-1]]
+        return hips
 
     def reach(self, f: np.ndarray) -> np.ndarray:
         """Feature vectors (N, D) with the pelvis moved (legs.reach_shift) so that the leg IK
@@ -302,9 +342,11 @@ class FeatureSpace:
         return f
 
     @staticmethod
-    def _place(world, positions, position, yaw):
-        m = yaw_matrix(float(yaw))
-        return m @ world, positions @ m.T + np.asarray(position, dtype=float)
+    def _placement(position, yaw) -> np.ndarray:
+        """(4, 4) the character's frame: turned by `yaw` about +Y, then moved to `position`."""
+        placement = np.eye(4)
+        placement[:3, :3], placement[:3, 3] = yaw_matrix(float(yaw)), position
+        return placement
 
     # ------------------------------------------------------------------ reframe
     def unwrap(self, f: np.ndarray) -> np.ndarray:

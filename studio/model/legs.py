@@ -13,36 +13,46 @@ amount, and a straight knee keeps the swivel its thigh has, so it never jumps.
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 KNEE_EPSILON_M = 1e-5
 
 
+def _norm(v: np.ndarray) -> np.ndarray:
+    """|v| over the last axis (numpy.linalg.norm's arithmetic, without its per-call checks)."""
+    return np.sqrt(np.add.reduce(v * v, axis=-1))
+
+
 def _unit(v: np.ndarray) -> np.ndarray:
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+    return v / _norm(v)[..., None]
+
+
+_YZX, _ZXY = np.array([1, 2, 0]), np.array([2, 0, 1])
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Cross product over the last axis (numpy.cross without its per-call axis handling)."""
-    return a[..., [1, 2, 0]] * b[..., [2, 0, 1]] - a[..., [2, 0, 1]] * b[..., [1, 2, 0]]
+    return a.take(_YZX, -1) * b.take(_ZXY, -1) - a.take(_ZXY, -1) * b.take(_YZX, -1)
 
 
 def _perpendicular(v: np.ndarray, axis: np.ndarray) -> np.ndarray:
-    return v - np.sum(v * axis, axis=-1, keepdims=True) * axis
+    return v - np.add.reduce(v * axis, axis=-1)[..., None] * axis
 
 
 def swivel_reference(axis: np.ndarray, pelvis_down: np.ndarray, pelvis_forward: np.ndarray) -> np.ndarray:
-    """(N, 3) unit reference direction ⟂ axis: pelvis_forward turned by the rotation down -> axis.
+    """(..., 3) unit reference direction ⟂ axis: pelvis_forward turned by the rotation down -> axis.
 
-    axis, pelvis_down, pelvis_forward: (N, 3) unit vectors (pelvis_forward ⟂ pelvis_down).
+    axis, pelvis_down, pelvis_forward: (..., 3) unit vectors (pelvis_forward ⟂ pelvis_down), broadcast.
+    With c = down × axis (|c| = sin θ), Rodrigues' rotation of v is v + c × v + c × (c × v) (1 − cos θ) / |c|²;
+    it keeps v's length and its angle to down, so the result is unit and ⟂ axis as it is. Where
+    |c| ≤ 1e-12 (the leg along down, or straight up, where no turn is least) v stays.
     """
     cross = _cross(pelvis_down, axis)
-    sin = np.linalg.norm(cross, axis=-1, keepdims=True)
-    cos = np.sum(pelvis_down * axis, axis=-1, keepdims=True)
-    angle = np.arctan2(sin, cos)
-    rotvec = np.where(sin > 1e-12, cross / np.maximum(sin, 1e-300), 0.0) * angle
-    turned = Rotation.from_rotvec(rotvec.reshape(-1, 3)).apply(pelvis_forward.reshape(-1, 3))
-    return _unit(_perpendicular(turned.reshape(axis.shape), axis))
+    cos = np.add.reduce(pelvis_down * axis, axis=-1)[..., None]
+    sin2 = np.add.reduce(cross * cross, axis=-1)[..., None]
+    turning = sin2 > 1e-24
+    towards = _cross(cross, pelvis_forward)
+    turned = pelvis_forward + towards + _cross(cross, towards) * ((1.0 - cos) / np.where(turning, sin2, 1.0))
+    return np.where(turning, turned, pelvis_forward)
 
 
 def swivel_angle(
@@ -64,9 +74,9 @@ def solve_knee(
     hip: np.ndarray, ankle_target: np.ndarray, swivel: np.ndarray, thigh, shin,
     pelvis_down: np.ndarray, pelvis_forward: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Two-bone IK: knee and reached ankle positions (N, 3) for hip -> knee -> ankle, and the
-    unit direction (N, 3) ⟂ the hip–ankle axis toward which the knee bends. thigh, shin: bone
-    lengths, scalars or (N,).
+    """Two-bone IK: knee and reached ankle positions (..., 3) for hip -> knee -> ankle, and the
+    unit direction (..., 3) ⟂ the hip–ankle axis toward which the knee bends. thigh, shin: bone
+    lengths, scalars or (...,); pelvis_down/forward broadcast against hip.
 
     The knee lies in the plane through the hip–ankle axis turned by `swivel` (N,) from the
     reference. Unreachable targets are clamped: the hip–ankle distance is limited to
@@ -74,15 +84,15 @@ def solve_knee(
     the leg can reach and the knee goes straight (too far) or fully folded (too near).
     """
     delta = ankle_target - hip
-    dist = np.linalg.norm(delta, axis=-1)
-    axis = delta / np.maximum(dist, 1e-12)[:, None]
-    dist = np.clip(dist, np.abs(thigh - shin), thigh + shin)
+    dist = _norm(delta)
+    axis = delta / np.maximum(dist, 1e-12)[..., None]
+    dist = np.minimum(np.maximum(dist, np.abs(thigh - shin)), thigh + shin)
     along = (thigh**2 - shin**2 + dist**2) / (2.0 * np.maximum(dist, 1e-12))
     radial = np.sqrt(np.maximum(thigh**2 - along**2, 0.0))
     ref = swivel_reference(axis, pelvis_down, pelvis_forward)
-    bend = np.cos(swivel)[:, None] * ref + np.sin(swivel)[:, None] * _cross(axis, ref)
-    knee = hip + along[:, None] * axis + radial[:, None] * bend
-    return knee, hip + dist[:, None] * axis, bend
+    bend = np.cos(swivel)[..., None] * ref + np.sin(swivel)[..., None] * _cross(axis, ref)
+    knee = hip + along[..., None] * axis + radial[..., None] * bend
+    return knee, hip + dist[..., None] * axis, bend
 
 
 def bone_frame(bone: np.ndarray, forward: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -90,20 +100,19 @@ def bone_frame(bone: np.ndarray, forward: np.ndarray) -> tuple[np.ndarray, np.nd
     (...,) the length of forward's part ⟂ the bone (0: no twist information)."""
     b = _unit(bone)
     f = _perpendicular(forward, b)
-    norm = np.linalg.norm(f, axis=-1, keepdims=True)
+    norm = _norm(f)[..., None]
     f = f / np.maximum(norm, 1e-300)
-    return np.stack([b, f, _cross(b, f)], axis=-1), norm[..., 0]
+    rows = np.concatenate([b, f, _cross(b, f)], axis=-1).reshape(b.shape + (3,))
+    return np.swapaxes(rows, -1, -2), norm[..., 0]
 
 
-def aim_rotation(
-    current: np.ndarray, local_frame: np.ndarray, bone_target: np.ndarray, forward_target: np.ndarray,
-) -> np.ndarray:
-    """(N, 3, 3) world rotations taking a joint's own `local_frame` (N or 1, 3, 3; from
-    `bone_frame` of its bone and forward axes) onto the frame of bone_target / forward_target (N, 3).
-    `current` (N, 3, 3) is kept where the forward target is parallel to the bone."""
+def aim_rotation(local_frame: np.ndarray, bone_target: np.ndarray, forward_target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(..., 3, 3) world rotations taking a joint's own `local_frame` (from `bone_frame` of its
+    bone and forward axes; broadcast) onto the frame of bone_target / forward_target (..., 3), and
+    (...,) where that frame is defined (the forward target not parallel to the bone): elsewhere
+    the caller keeps the joint's current rotation."""
     world, norm = bone_frame(bone_target, forward_target)
-    rotations = world @ np.swapaxes(local_frame, -1, -2)
-    return np.where((norm > 1e-9)[:, None, None], rotations, current)
+    return world @ np.swapaxes(local_frame, -1, -2), norm > 1e-9
 
 
 REACH_MARGIN_M = 0.01
@@ -123,11 +132,13 @@ def reach_shift(hips: np.ndarray, targets: np.ndarray, reach: np.ndarray) -> np.
     """
     shift = np.zeros((hips.shape[0], 3))
     limit = reach - REACH_MARGIN_M
+    if not (_norm(targets - hips) > limit).any():
+        return shift  # both legs reach: what the first round finds, in one test
     for _ in range(REACH_ITERATIONS):
         moved = False
         for leg in range(2):
             delta = targets[:, leg] - hips[:, leg] - shift
-            distance = np.linalg.norm(delta, axis=-1)
+            distance = _norm(delta)
             short = distance - limit[leg]
             if (short > 0).any():
                 moved = True
