@@ -1,21 +1,28 @@
 """Per-call cost of pose synthesis and of one full performance step, against named references.
 
-    .venv/bin/python benchmarks/bench_model.py [--project PROJECT] [--calls 3000] [--steps 20000]
+    .venv/bin/python benchmarks/bench_model.py [--project PROJECT] [--calls 3000] [--steps 20000] [--peer-tree DIR]
 
 - synthesize: θ -> Eq. 3 -> Eq. 2 -> feature vector -> two-bone leg IK -> FK (studio's
   PoseModel.synthesize), median and p99 per call; target median <= 0.5 ms, p99 <= 1 ms. The peer is
   fairmotion's forward kinematics of one pose of the same skeleton (`Pose.to_matrix(local=False)`,
   FK only: no PCA, no IK), printed with the ratio.
-- step: one device sample -> calibration, moving average, dead zone -> θ, φ, t, s -> controller ->
-  feature vector -> IK -> FK, median and p99; target median <= 1 ms, p99 <= 3 ms, against the
-  8.3 ms a 120 Hz device frame leaves; "flat in take length": the median of the last 1,000 steps
-  of a --steps long take is compared with the first 1,000.
+- step: one device sample -> calibration, moving average, dead zone -> θ, φ, t, s -> controller
+  (foot lock, blend limit, reach) -> feature vector -> IK -> FK, median and p99; targets (issue 15)
+  median <= 0.3 ms, p99 <= 1 ms, against the 8.3 ms a 120 Hz device frame leaves; "flat in take
+  length": the median of the last 1,000 steps of a --steps long take is compared with the first
+  1,000. Its peers, in the same run: fairmotion's FK of one pose (the step's median in those
+  units), and with --peer-tree DIR the same step of another studio checkout (e.g. `git archive
+  e719ff5 | tar -x -C DIR`, the step before issue 15's restructuring), timed in a subprocess on
+  the same project and recording, as a ratio.
 synthesize runs --rounds times over the same θ and the fastest round is reported (the first one
 warms up caches and the CPU clock). Exits 1 when a target fails. Not part of the test suite.
 """
 from __future__ import annotations
 
 import argparse
+import json
+import os
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -24,12 +31,12 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 DATA = REPO.parent / "shared" / "data"
-sys.path.insert(0, str(REPO))
+sys.path.insert(0, os.environ.get("BENCH_MODEL_TREE", str(REPO)))  # a --peer-tree run imports that checkout
 
 from studio.project import load_project  # noqa: E402
 from studio.runtime.leap import read_recording  # noqa: E402
 
-TARGETS = {"synth_median": 0.5, "synth_p99": 1.0, "step_median": 1.0, "step_p99": 3.0, "flat": 1.25}
+TARGETS = {"synth_median": 0.5, "synth_p99": 1.0, "step_median": 0.3, "step_p99": 1.0, "flat": 1.25}
 
 
 def _timed(calls) -> np.ndarray:
@@ -50,20 +57,8 @@ def _fairmotion_fk(calls: int):
     return _timed([lambda: pose.to_matrix(local=False)] * calls)
 
 
-def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--project", type=Path, default=REPO / "projects" / "demo")
-    parser.add_argument("--calls", type=int, default=3000)
-    parser.add_argument("--steps", type=int, default=20000)
-    parser.add_argument("--rounds", type=int, default=3, help="synthesize rounds; the fastest is kept")
-    args = parser.parse_args()
-    built = load_project(args.project).build()
-    rng = np.random.default_rng(0)
-    thetas = rng.uniform(-1, 1, (args.calls, built.pose.k))
-    rounds = [_timed([lambda th=th: built.pose.synthesize(th) for th in thetas]) for _ in range(args.rounds)]
-    synth = min(rounds, key=np.median)  # the first round also warms caches up
-    peer = _fairmotion_fk(args.calls)
-
+def _step_times(built, steps: int) -> np.ndarray:
+    """ms per full step over `steps` device samples of the looped three-claps recording."""
     frames, _ = read_recording(DATA / "hands/leapjs-playback/three-claps.json")
     span = frames[-1].timestamp - frames[0].timestamp + 0.01
     controller = built.controller()
@@ -75,7 +70,38 @@ def main() -> int:
         driver.feed(sample)
         controller.step(driver.controls(), 1 / 110)
 
-    steps = _timed([lambda i=i: step(i) for i in range(args.steps)])
+    return _timed([lambda i=i: step(i) for i in range(steps)])
+
+
+def _peer_steps(tree: Path, project: Path, steps: int) -> np.ndarray:
+    """The same step timed with the studio of another checkout, in a subprocess."""
+    env = dict(os.environ, BENCH_MODEL_TREE=str(tree.resolve()))
+    out = subprocess.run([sys.executable, __file__, "--project", str(project), "--steps", str(steps), "--steps-only"],
+                         env=env, check=True, capture_output=True, text=True).stdout
+    return np.array(json.loads(out.splitlines()[-1]))
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--project", type=Path, default=REPO / "projects" / "demo")
+    parser.add_argument("--calls", type=int, default=3000)
+    parser.add_argument("--steps", type=int, default=20000)
+    parser.add_argument("--rounds", type=int, default=3, help="synthesize rounds; the fastest is kept")
+    parser.add_argument("--peer-tree", type=Path, help="another studio checkout whose step is timed too")
+    parser.add_argument("--steps-only", action="store_true", help=argparse.SUPPRESS)  # a --peer-tree subprocess
+    args = parser.parse_args()
+    built = load_project(args.project).build()
+    if args.steps_only:
+        print(json.dumps(_step_times(built, args.steps).tolist()))
+        return 0
+    rng = np.random.default_rng(0)
+    thetas = rng.uniform(-1, 1, (args.calls, built.pose.k))
+    rounds = [_timed([lambda th=th: built.pose.synthesize(th) for th in thetas]) for _ in range(args.rounds)]
+    synth = min(rounds, key=np.median)  # the first round also warms caches up
+    peer = _fairmotion_fk(args.calls)
+
+    peer_steps = _peer_steps(args.peer_tree, args.project, args.steps) if args.peer_tree else None
+    steps = _step_times(built, args.steps)
 
     def row(name, ms):
         print(f"{name:<34} median {np.median(ms):7.3f} ms   p99 {np.percentile(ms, 99):7.3f} ms")
@@ -89,14 +115,20 @@ def main() -> int:
     else:
         print("  fairmotion not installed (pip install --no-deps fairmotion): no peer row")
     row(f"studio full step (x{args.steps})", steps)
+    if peer is not None:
+        print(f"  studio full step / fairmotion FK of one pose: {np.median(steps) / np.median(peer):.2f}x")
+    if peer_steps is not None:
+        row(f"peer {args.peer_tree.name} full step", peer_steps)
+        print(f"  studio full step / peer's: median {np.median(steps) / np.median(peer_steps):.2f}x, "
+              f"p99 {np.percentile(steps, 99) / np.percentile(peer_steps, 99):.2f}x")
     first, last = np.median(steps[:1000]), np.median(steps[-1000:])
     print(f"  step budget of a 120 Hz device frame: 8.33 ms, studio uses {np.median(steps) / 8.333:.1%}")
     print(f"  flat in take length: last 1000 / first 1000 steps = {last / first:.2f}x")
     checks = [
         ("synthesize median <= 0.5 ms", np.median(synth) <= TARGETS["synth_median"]),
         ("synthesize p99 <= 1 ms", np.percentile(synth, 99) <= TARGETS["synth_p99"]),
-        ("step median <= 1 ms", np.median(steps) <= TARGETS["step_median"]),
-        ("step p99 <= 3 ms", np.percentile(steps, 99) <= TARGETS["step_p99"]),
+        ("step median <= 0.3 ms", np.median(steps) <= TARGETS["step_median"]),
+        ("step p99 <= 1 ms", np.percentile(steps, 99) <= TARGETS["step_p99"]),
         ("step flat in take length (<= 1.25x)", last / first <= TARGETS["flat"]),
     ]
     for name, ok in checks:

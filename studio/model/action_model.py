@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -37,21 +37,24 @@ class ActionExample:
         return (len(self.features) - 1) * self.frame_time
 
 
-def warp(t: np.ndarray | float, t_key: float, key: int, frames: int) -> np.ndarray:
+def warp(t: np.ndarray | float, t_key: float, key, frames) -> np.ndarray:
     """Piecewise-linear time normalisation: normalised t in [0, 1] -> fractional frame index,
-    with 0 -> 0, t_key -> key, 1 -> frames − 1 (METHOD §6 [ours])."""
-    t = np.clip(np.asarray(t, dtype=float), 0.0, 1.0)
+    with 0 -> 0, t_key -> key, 1 -> frames − 1 (METHOD §6 [ours]); key and frames are ints, or
+    arrays (m,) of m examples' against times (..., 1)."""
+    t = np.minimum(np.maximum(np.asarray(t, dtype=float), 0.0), 1.0)
     before = t / t_key * key if t_key > 0 else np.zeros_like(t)
     after = key + (t - t_key) / (1.0 - t_key) * (frames - 1 - key) if t_key < 1 else np.full_like(t, key)
     return np.where(t <= t_key, before, after)
 
 
-def _sample(features: np.ndarray, index: np.ndarray) -> np.ndarray:
-    """Linear interpolation of (T, D) rows at fractional indices (...,) -> (..., D)."""
-    lo = np.clip(np.floor(index).astype(int), 0, len(features) - 1)
-    hi = np.minimum(lo + 1, len(features) - 1)
+def _sample(rows: np.ndarray, starts: np.ndarray, lengths: np.ndarray, index: np.ndarray) -> np.ndarray:
+    """Linear interpolation of m sequences laid end to end in rows (ΣT, C), sequence i from
+    starts[i] for lengths[i] rows, at fractional indices (..., m) into each -> (..., m, C)."""
+    last = lengths - 1
+    lo = np.minimum(np.maximum(np.floor(index).astype(int), 0), last)
+    hi = np.minimum(lo + 1, last)
     a = (index - lo)[..., None]
-    return (1 - a) * features[lo] + a * features[hi]
+    return (1 - a) * rows[starts + lo] + a * rows[starts + hi]
 
 
 @dataclass(frozen=True, eq=False)
@@ -132,18 +135,30 @@ class ActionModel:
         w = self.pca.weights(np.asarray(phi, dtype=float)[: self.n_phi])
         return self.blend_matrix @ np.append(w, 1.0)
 
-    def feature_at(self, phi: np.ndarray, t: float) -> np.ndarray:
-        """Eq. 5: f(t) = Σ_i x_i f_i(t), (D,)."""
-        x = self.blend(phi)
-        return sum(x_i * _sample(e.features, warp(t, self.t_key, e.key, len(e.features)))
-                   for x_i, e in zip(x, self.examples))
+    @cached_property
+    def _timeline(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The examples' frames end to end, (ΣT, D + 4) features then contacts, with each one's
+        first row, length and key frame (m,): every example sampled in one gather."""
+        lengths = np.array([len(e.features) for e in self.examples])
+        rows = np.concatenate([np.hstack([e.features, e.contacts.astype(float)]) for e in self.examples])
+        return rows, np.cumsum(lengths) - lengths, lengths, np.array([e.key for e in self.examples])
 
-    def contacts_at(self, phi: np.ndarray, t: float) -> np.ndarray:
-        """(4,) the examples' contacts at normalised time t blended as Eq. 5 blends their poses
-        (Σ_i x_i c_i(t), c_i in {0, 1}): a point is planted where this is at least 1/2."""
-        x = self.blend(phi)
-        return sum(x_i * _sample(e.contacts.astype(float), warp(t, self.t_key, e.key, len(e.features)))
-                   for x_i, e in zip(x, self.examples))
+    def at(self, phi: np.ndarray, t) -> tuple[np.ndarray, np.ndarray]:
+        """Eq. 5 at normalised time t (a float or (...,)): the pose f(t) = Σ_i x_i f_i(t) (..., D)
+        and the contacts Σ_i x_i c_i(t) (..., 4) (c_i in {0, 1}; a point is planted where this
+        is at least 1/2), the examples' frames blended alike."""
+        rows, starts, lengths, keys = self._timeline
+        index = warp(np.asarray(t, dtype=float)[..., None], self.t_key, keys, lengths)  # (..., m)
+        blended = self.blend(phi) @ _sample(rows, starts, lengths, index)
+        return blended[..., :-4], blended[..., -4:]
+
+    def feature_at(self, phi: np.ndarray, t) -> np.ndarray:
+        """Eq. 5: f(t) = Σ_i x_i f_i(t), (D,) (or (..., D) for times (...,))."""
+        return self.at(phi, t)[0]
+
+    def contacts_at(self, phi: np.ndarray, t) -> np.ndarray:
+        """(4,) the examples' contacts at normalised time t, blended as Eq. 5 blends their poses."""
+        return self.at(phi, t)[1]
 
     def pose_at(self, phi: np.ndarray, t: float, position=(0.0, 0.0, 0.0), yaw: float = 0.0) -> Pose:
         return self.features.decode(self.feature_at(phi, t), position, yaw)

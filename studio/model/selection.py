@@ -145,9 +145,18 @@ class Selector:
     def __init__(self, space: SelectionSpace) -> None:
         self.space = space
         self.current: int | None = None
+        self._asked: tuple[bytes, int] | None = None  # the last point selected at, and its model
 
     def update(self, s: np.ndarray | Sequence[float], executing: bool) -> int:
         """The current model index after control point s (2,); unchanged while executing."""
         if self.current is None or not executing:
-            self.current = self.space.select(s)
+            self.current = self.select(s)
         return self.current
+
+    def select(self, s: np.ndarray | Sequence[float]) -> int:
+        """`space.select(s)`, remembered for the last point (a performance step asks twice: the
+        hand driver for φ's fingers, then the controller)."""
+        key = np.asarray(s, dtype=float).tobytes()
+        if self._asked is None or self._asked[0] != key:
+            self._asked = (key, self.space.select(s))
+        return self._asked[1]

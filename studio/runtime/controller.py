@@ -184,12 +184,12 @@ class Controller:
         phi = _fit(controls.phi, model.n_phi)
         rate = self.settings.execution_speed / max(model.duration(phi), 1e-3)
         past = self.state is ActionState.PAST_NO_RETURN
-        target = 1.0 if (past or self.autoplay) else float(np.clip(controls.t, 0.0, 1.0))
-        self.tau = float(np.clip(self.tau + np.clip(target - self.tau, -rate * dt, rate * dt), 0.0, 1.0))
+        target = 1.0 if (past or self.autoplay) else min(max(controls.t, 0.0), 1.0)
+        self.tau = min(max(self.tau + min(max(target - self.tau, -rate * dt), rate * dt), 0.0), 1.0)
         if self.tau >= model.no_return:
             self.state = ActionState.PAST_NO_RETURN
-        action = model.features.shift(model.feature_at(phi, self.tau), self.offset)
-        action_contacts = model.contacts_at(phi, self.tau)
+        action, action_contacts = model.at(phi, self.tau)
+        action = model.features.shift(action, self.offset)
         source, source_contacts = (base, base_contacts) if self.source is None else (self.source, self.source_contacts)
         if self.blend < 1.0:
             self.blend = self._blend_step(self.blend, self.settings.transition_in, source, action, dt)

@@ -24,11 +24,11 @@ together in small fixed-size arrays.
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from studio.model.character import yaw_matrix
 from studio.model.features import FeatureSpace
-from studio.model.legs import REACH_MARGIN_M, reach_shift
+from studio.model.legs import REACH_MARGIN_M, _cross, _norm, reach_shift
+from studio.motion.rotations import matrix_of_rotvec, rotvec_of_matrix
 
 PLANT_AT, LIFT_BELOW, LIFT_S = 0.5, 0.25, 0.07
 MIN_LEVER_M = 0.05
@@ -45,22 +45,24 @@ MAX_STRETCH_M = 0.1
 
 def _least_rotation(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """(K, 3) rotation vectors of the least rotations taking directions a (K, 3) onto b (K, 3)."""
-    cross = np.cross(a, b)
-    sin = np.linalg.norm(cross, axis=-1, keepdims=True)
-    cos = np.sum(a * b, axis=-1, keepdims=True)
+    cross = _cross(a, b)
+    sin = _norm(cross)[:, None]
+    cos = np.add.reduce(a * b, axis=-1)[:, None]
     return np.where(sin > 1e-12, cross / np.maximum(sin, 1e-300), 0.0) * np.arctan2(sin, cos)
 
 
 def _within(points: np.ndarray, centres: np.ndarray, radius: np.ndarray) -> np.ndarray:
     """points (K, 3) pulled onto the spheres (centres (K, 3), radius (K,)) where outside them."""
     delta = points - centres
-    distance = np.linalg.norm(delta, axis=-1, keepdims=True)
-    return centres + delta * np.minimum(1.0, radius[:, None] / np.maximum(distance, 1e-12))
+    return centres + delta * np.minimum(1.0, radius / np.maximum(_norm(delta), 1e-12))[:, None]
 
 
 def _toward_zero(length: np.ndarray, step: float | np.ndarray) -> np.ndarray:
     """The factor that shortens vectors of `length` by `step` (to zero, never past it)."""
     return np.maximum(0.0, 1.0 - step / np.maximum(length, 1e-12))
+
+
+_FOOT = np.array([0, 0, 1, 1])  # the foot of each contact point (CONTACT_POINTS)
 
 
 class FootLock:
@@ -70,7 +72,8 @@ class FootLock:
     def __init__(self, features: FeatureSpace) -> None:
         self.features = features
         self.toe = features.toe_offsets  # (2, 3) toe in the ankle's frame
-        self.lever = np.maximum(np.linalg.norm(self.toe, axis=-1), MIN_LEVER_M)
+        self.lever = np.maximum(_norm(self.toe), MIN_LEVER_M)
+        self.levers = np.stack([np.ones(2), self.lever])  # (2, 2): what a correction's length is divided by to fade
         self.reach = features.leg_reach
         self.reset()
 
@@ -82,55 +85,71 @@ class FootLock:
         self.planted = np.zeros(4, dtype=bool)  # touching and not stepping: pinned
         self.pelvis = np.zeros(3)  # world shift of the pelvis that lets the legs reach
         self.last_ankle: np.ndarray | None = None  # the blend's ankles at the last step (world)
-        self.heel_pin = np.full((2, 3), np.nan)  # world positions; NaN: not pinned
-        self.toe_pin = np.full((2, 3), np.nan)
-        self.shift = np.zeros((2, 3))  # world ankle correction
-        self.turn = np.zeros((2, 3))  # world foot-rotation correction (rotation vectors)
+        self.pins = np.full((4, 3), np.nan)  # world positions of the points (CONTACT_POINTS); NaN: not pinned
+        self.correction = np.zeros((2, 2, 3))  # per foot: the world ankle shift, the world foot turn (rotation vector)
+
+    @property
+    def heel_pin(self) -> np.ndarray:
+        """(2, 3) the heels' pins (a view of `pins`)."""
+        return self.pins[0::2]
+
+    @property
+    def toe_pin(self) -> np.ndarray:
+        return self.pins[1::2]
+
+    @property
+    def shift(self) -> np.ndarray:
+        """(2, 3) the world ankle correction (a view of `correction`)."""
+        return self.correction[0]
+
+    @property
+    def turn(self) -> np.ndarray:
+        """(2, 3) the world foot-rotation correction, rotation vectors (a view of `correction`)."""
+        return self.correction[1]
 
     def apply(self, f: np.ndarray, contacts: np.ndarray, position: np.ndarray, yaw: float, dt: float,
               speed_limit: float) -> np.ndarray:
         """f (D,) in the character's frame at `position` / `yaw`; contacts (4,) in [0, 1] heel, toe
         per foot; speed_limit (m/s) no released foot exceeds while it takes up its correction.
         Returns f with the feet pinned and the pelvis shifted (its other entries as they are)."""
-        self.low = np.where(contacts < LIFT_BELOW, self.low + max(dt, 0.0), 0.0)
-        self.air = np.where(self.touching, 0.0, self.air + max(dt, 0.0))
+        dt = max(dt, 0.0)
+        self.low = np.where(contacts < LIFT_BELOW, self.low + dt, 0.0)
+        self.air = np.where(self.touching, 0.0, self.air + dt)
         self.touching = np.where(self.touching, self.low < LIFT_S, (contacts >= PLANT_AT) & (self.air >= LIFT_S))
-        self.stepping &= self.touching.reshape(2, 2).any(axis=1)
-        self.planted = self.touching & ~np.repeat(self.stepping, 2)
+        self.stepping &= self.touching[0::2] | self.touching[1::2]
+        self.planted = self.touching & ~self.stepping[_FOOT]
         heading = yaw_matrix(yaw)
         ankles, rotations = self.features.feet(f[None])
         ankle = ankles[0] @ heading.T + position  # the blend's feet in the world
         rotation = heading @ rotations[0]
-        travel = np.linalg.norm(ankle - self.last_ankle, axis=-1) if self.last_ankle is not None else np.zeros(2)
+        travel = _norm(ankle - self.last_ankle) if self.last_ankle is not None else np.zeros(2)
         self.last_ankle = ankle
-        dt = max(dt, 0.0)
         headroom = np.maximum(speed_limit * dt - travel, 0.0)  # what the limit leaves beside the blend
         step = np.minimum(TRAVEL_SHARE * travel + DRIFT_M_S * dt, headroom)  # (2,) per foot
-        self.shift *= _toward_zero(np.linalg.norm(self.shift, axis=-1), step)[:, None]
-        self.turn *= _toward_zero(np.linalg.norm(self.turn, axis=-1), step / self.lever)[:, None]
-        out_rotation = Rotation.from_rotvec(self.turn).as_matrix() @ rotation
-        out_ankle = ankle + self.shift
-        planted = self.planted.reshape(2, 2)
-        self.heel_pin[~planted[:, 0]] = np.nan
-        self.toe_pin[~planted[:, 1]] = np.nan
+        self.correction *= _toward_zero(_norm(self.correction), step / self.levers)[..., None]
+        shift, turn = self.correction
+        out_rotation = matrix_of_rotvec(turn) @ rotation
+        out_ankle = ankle + shift
+        self.pins[~self.planted] = np.nan
         out_ankle, out_rotation = self._pinned(out_ankle, out_rotation)
-        new_heel = planted[:, 0] & np.isnan(self.heel_pin[:, 0])  # pinned where the output has them now
-        new_toe = planted[:, 1] & np.isnan(self.toe_pin[:, 0])
-        self.heel_pin[new_heel] = out_ankle[new_heel]
-        self.toe_pin[new_toe] = (out_ankle + np.einsum("kab,kb->ka", out_rotation, self.toe))[new_toe]
+        new = self.planted & np.isnan(self.pins[:, 0])  # pinned where the output has them now
+        if new.any():
+            toe = out_ankle + (out_rotation @ self.toe[:, :, None])[..., 0]
+            self.pins[new] = np.concatenate([out_ankle, toe], axis=1).reshape(4, 3)[new]
         hips = self.features.hip_positions(f[None])[0] @ heading.T + position
         out_ankle, out_rotation = self._let_go(hips, ankle, rotation, out_ankle, out_rotation)
         pinned = self.pinned
-        relaxed = self.pelvis * _toward_zero(np.linalg.norm(self.pelvis), PELVIS_EASE * speed_limit * dt)  # eases back, then what is needed
+        relaxed = self.pelvis * _toward_zero(_norm(self.pelvis), PELVIS_EASE * speed_limit * dt)  # eases back, then what is needed
         targets = np.where(pinned[:, None], out_ankle, ankle)
         self.pelvis = pelvis = relaxed + reach_shift((hips + relaxed)[None], targets[None], self.reach)[0]
-        hips = hips + pelvis
         free = ~pinned  # a gliding foot stays within reach and above the floor: its correction gives way
-        out_ankle[free] = _within(out_ankle[free], hips[free], self.reach[free] - REACH_MARGIN_M)
-        out_ankle[free, 1] += self._above_floor(ankle, rotation, out_ankle, out_rotation)[free]
-        self.shift = out_ankle - ankle
-        self.turn = Rotation.from_matrix(out_rotation @ np.swapaxes(rotation, -1, -2)).as_rotvec()
-        if np.abs(self.shift).max() < 1e-12 and np.abs(self.turn).max() < 1e-12 and not pelvis.any():
+        if free.any():
+            within = _within(out_ankle, hips + pelvis, self.reach - REACH_MARGIN_M)
+            out_ankle = np.where(free[:, None], within, out_ankle)
+            out_ankle[:, 1] += np.where(free, self._above_floor(ankle, rotation, out_ankle, out_rotation), 0.0)
+        self.correction[0] = out_ankle - ankle
+        self.correction[1] = rotvec_of_matrix(out_rotation @ np.swapaxes(rotation, -1, -2))
+        if np.abs(self.correction).max() < 1e-12 and not pelvis.any():
             return f  # the feet are where the blend has them: f as it is, to the last bit
         local_ankle = (out_ankle - position) @ heading
         local_rotation = heading.T @ out_rotation
@@ -142,8 +161,8 @@ class FootLock:
         """(2,) how far to raise each foot so that its heel and toe are no lower than the floor,
         or than the blend has them where the blend goes lower."""
         floor = self.features.floor.reshape(2, 2)
-        toe = np.einsum("kab,kb->ka", out_rotation, self.toe)[:, 1]
-        blend_toe = np.einsum("kab,kb->ka", rotation, self.toe)[:, 1]
+        toe = np.add.reduce(out_rotation[:, 1] * self.toe, axis=-1)  # the toes' heights above the ankles
+        blend_toe = np.add.reduce(rotation[:, 1] * self.toe, axis=-1)
         heel_lift = np.minimum(floor[:, 0], ankle[:, 1]) - out_ankle[:, 1]
         toe_lift = np.minimum(floor[:, 1], ankle[:, 1] + blend_toe) - (out_ankle[:, 1] + toe)
         return np.maximum(0.0, np.maximum(heel_lift, toe_lift))
@@ -151,31 +170,34 @@ class FootLock:
     @property
     def pinned(self) -> np.ndarray:
         """(2,) which feet have a heel or toe pinned."""
-        return ~np.isnan(self.heel_pin[:, 0]) | ~np.isnan(self.toe_pin[:, 0])
+        on = ~np.isnan(self.pins[:, 0])
+        return on[0::2] | on[1::2]
 
     def _let_go(self, hips, ankle, rotation, out_ankle, out_rotation):
         """Release the pins of a foot the leg could reach only by stretching more than
         MAX_STRETCH_M (the body has moved on: the foot must step); it stays free until the examples
         lift it. Returns the feet with the released ones back on the blend (plus their correction)."""
-        over = self.pinned & (np.linalg.norm(out_ankle - hips, axis=-1) - self.reach > MAX_STRETCH_M)
+        over = self.pinned & (_norm(out_ankle - hips) - self.reach > MAX_STRETCH_M)
         self.stepping |= over
         if over.any():
-            self.heel_pin[over] = self.toe_pin[over] = np.nan
+            self.pins[over[_FOOT]] = np.nan
             out_ankle[over] = (ankle + self.shift)[over]
-            out_rotation[over] = (Rotation.from_rotvec(self.turn[over]).as_matrix() @ rotation[over])
-        self.planted &= ~np.repeat(self.stepping, 2)
+            out_rotation[over] = (matrix_of_rotvec(self.turn[over]) @ rotation[over])
+        self.planted &= ~self.stepping[_FOOT]
         return out_ankle, out_rotation
 
     def _pinned(self, ankle: np.ndarray, rotation: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The feet (2, 3), (2, 3, 3) moved onto their pins: the heel onto its pin; with the toe
         pinned too, turned about the heel onto the toe's; with the toe alone, carried onto it."""
-        heel_on, toe_on = ~np.isnan(self.heel_pin[:, 0]), ~np.isnan(self.toe_pin[:, 0])
+        on = ~np.isnan(self.pins[:, 0])
+        heel_on, toe_on = on[0::2], on[1::2]
         both, toe_only = heel_on & toe_on, toe_on & ~heel_on
-        rotation, ankle = rotation.copy(), np.where(heel_on[:, None], self.heel_pin, ankle)
+        heel_pin, toe_pin = self.heel_pin, self.toe_pin
+        rotation, ankle = rotation.copy(), np.where(heel_on[:, None], heel_pin, ankle)
         if both.any():
-            toe = np.einsum("kab,kb->ka", rotation[both], self.toe[both])
-            aim = _least_rotation(toe, self.toe_pin[both] - self.heel_pin[both])
-            rotation[both] = Rotation.from_rotvec(aim).as_matrix() @ rotation[both]
+            toe = (rotation[both] @ self.toe[both][:, :, None])[..., 0]
+            aim = _least_rotation(toe, toe_pin[both] - heel_pin[both])
+            rotation[both] = matrix_of_rotvec(aim) @ rotation[both]
         if toe_only.any():
-            ankle[toe_only] = self.toe_pin[toe_only] - np.einsum("kab,kb->ka", rotation[toe_only], self.toe[toe_only])
+            ankle[toe_only] = toe_pin[toe_only] - (rotation[toe_only] @ self.toe[toe_only][:, :, None])[..., 0]
         return ankle, rotation
