@@ -54,14 +54,16 @@ def _count(n: int, name: str, at: str) -> None:
                            f"{describe(name)} would have {n}", field=at)
 
 
-def new_action_model(project: Project, motion_ids: Sequence[str], name: str | None = None) -> Command:
-    """Add an action model of ``motion_ids`` (2 to 5) at the free place of the selection space."""
+def new_action_model(project: Project, motion_ids: Sequence[str], name: str | None = None,
+                     moves_body: bool = False) -> Command:
+    """Add an action model of ``motion_ids`` (2 to 5) at the free place of the selection space;
+    ``moves_body``: completing it leaves the character where it ended (a walk's, a step's)."""
     ids = list(dict.fromkeys(motion_ids))
     name = name or model_name(project, ids)
     _count(len(ids), name, "action_models")
     for i in ids:
         project.motion(i)  # each exists
-    spec = ActionModelSpec(name=name, examples=tuple(ids),
+    spec = ActionModelSpec(name=name, examples=tuple(ids), moves_body=moves_body,
                            position=free_position([m.position for m in project.action_models]))
     return _with_key_frames(project, ids, f"New action model {name}", commands.add_action_model(project, spec))
 

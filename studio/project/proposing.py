@@ -7,7 +7,7 @@ The proposals themselves come from `studio.model.proposals` (read the file, `pro
 from __future__ import annotations
 
 import warnings
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import replace
 
 from studio.model.character import Character
@@ -145,6 +145,15 @@ def split_command(project: Project, motion_id: str, proposal: MotionProposal) ->
                          notes=notes)
         steps.append(commands.add_motion(project, new, index + i))
     return Split(f"Split {motion_id} into {len(examples)} examples", steps, taken[-len(examples):])
+
+
+def proposed_moves_body(project: Project, motion_ids: Sequence[str],
+                        proposals: Mapping[str, MotionProposal]) -> bool:
+    """Whether a model of these motions moves the body: most of their matching proposed examples
+    travel or turn (a walk's cycles do, a punch's do not); False where a motion has no proposal."""
+    matched = [matching_example(p, project.motion(i)) if (p := proposals.get(i)) is not None else None
+               for i in motion_ids]
+    return all(e is not None for e in matched) and 2 * sum(e.moves_body for e in matched) > len(matched)
 
 
 def proposed_no_return(project: Project, model: str, proposals: Mapping[str, MotionProposal]):

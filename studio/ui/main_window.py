@@ -152,6 +152,7 @@ class MainWindow(QMainWindow):
         edit.addSeparator()
         edit.addActions(self.editor.proposal_actions.all())
         self.motion_panel.actions.extend_menu(self.editor.proposal_actions.all())
+        self.motion_panel.actions.proposals = self.editor.proposals.by_motion
         self.view_menu = self.menuBar().addMenu("&View")
         self.frame_action, self.sticks_action = add_view_actions(self)
         self.view_menu.addAction(self.motion_dock.toggleViewAction())

@@ -5,6 +5,7 @@ the actions other parts add (`extend_menu`: the proposed marks'). Drops on the t
 here too."""
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 from pathlib import Path
 
 from PySide6.QtCore import QObject
@@ -12,7 +13,9 @@ from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QFileDialog, QMenu, QTreeWidgetItem
 
 from studio.project import ProjectError, authoring, commands, relocate
+from studio.model.proposals import MotionProposal
 from studio.project.commands import Command, Macro
+from studio.project.proposing import proposed_moves_body
 from studio.project.references import missing_motions
 
 from .actions import make_action
@@ -29,7 +32,8 @@ class MotionActions(QObject):
         self.context, self.tree = context, tree
         self.new_model = make_action(self, "New Action Model from Selection", self.create_model, "Ctrl+Shift+N",
                                      "Make an action model of the 2–5 selected motions (key poses they lack "
-                                     "start at the middle of their trim)")
+                                     "start at the middle of their trim; it moves the body when most of them "
+                                     "are proposed to travel or turn)")
         self.add_pose = make_action(self, "Add as Pose Examples", self._on_add_pose, None,
                                     "Add the selected motions' poses to the pose model: the playhead's frame "
                                     "for the motion shown, the key pose (or the trim's middle) for the others")
@@ -42,6 +46,9 @@ class MotionActions(QObject):
         self.locate = make_action(self, "Locate File…", self.locate_current, None,
                                   "Find the motion's moved file; other missing files in that folder are "
                                   "found too")
+        self.proposals: Callable[[], Mapping[str, MotionProposal]] = dict
+        """Motion id -> proposal of its file (the proposer's, set by the window): a new model of
+        walks moves the body."""
         tree.dropped.connect(self._on_dropped)
         tree.rename_requested.connect(self._on_rename)
         tree.itemSelectionChanged.connect(self.refresh)
@@ -102,8 +109,10 @@ class MotionActions(QObject):
 
     def create_model(self) -> bool:
         """A new action model of the selected motions; its name is then edited in place."""
+        project, ids = self.context.project, self.tree.selected_motions()
         try:
-            command = authoring.new_action_model(self.context.project, self.tree.selected_motions())
+            command = authoring.new_action_model(project, ids,
+                                                 moves_body=proposed_moves_body(project, ids, self.proposals()))
         except ProjectError as error:
             self.context.edit_failed.emit(str(error))
             return False

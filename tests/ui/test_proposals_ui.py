@@ -7,7 +7,7 @@ from gui_helpers import choose, context_menu, window_click
 from PySide6.QtCore import Qt
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QApplication
-from window_helpers import dialogs, folder, open_built, settings_file, window  # noqa: F401
+from window_helpers import dialogs, folder, open_built, settings_file, show_active, window  # noqa: F401
 
 from studio.project import commands, project_to_dict
 
@@ -180,3 +180,28 @@ def test_the_motion_list_menu_the_edit_menu_and_shortcuts_take_proposals(qtbot, 
     choose(qtbot, menu, entry.text())
     assert 0.45 <= context.project.action_model("jabs").no_return <= 0.7
     assert not window.editor.proposal_actions.no_return.isEnabled()
+
+
+def test_a_model_of_accepted_walk_cycles_moves_the_body_and_one_of_jabs_does_not(qtbot, window, folder, data_dir):
+    """New model on motions whose marks came from proposals: walk cycles travel, so the model moves
+    the body (else the performed walk slides back to where it started); the jabs stay in place."""
+    show_active(qtbot, window)
+    happy = "bandai/walk/dataset-1_walk_happy_002.bvh"
+    service, (walk, other, punch), _ = _imported(window, qtbot, folder, data_dir, WALK, happy, PUNCH)
+    context, tree, panel = window.context, window.motion_panel.tree, window.motion_panel
+    models = [m.name for m in context.project.action_models]
+    context.select_motion(punch)
+    qtbot.mouseClick(window.editor.proposal_bar.split_button, Qt.MouseButton.LeftButton)
+    qtbot.mouseClick(window.editor.proposal_bar.accept_all_button, Qt.MouseButton.LeftButton)
+    assert context.project.motion(walk).key_frame is not None and context.project.motion(other).key_frame is not None
+    for group, name in (((walk, other), "dataset-1_walk"), ((f"{punch}_1", f"{punch}_2"), "dataset-1_punch_normal")):
+        window_click(tree.viewport(), _row(window, group[0]))
+        window_click(tree.viewport(), _row(window, group[1]), modifiers=Qt.KeyboardModifier.ControlModifier)
+        qtbot.mouseClick(panel.new_model_button, Qt.MouseButton.LeftButton)
+        assert context.project.action_models[-1].name == name
+    walks, jabs = context.project.action_models[-2:]
+    assert walks.examples == (walk, other) and walks.moves_body
+    assert jabs.examples == (f"{punch}_1", f"{punch}_2") and not jabs.moves_body
+    window.undo_action.trigger()
+    window.undo_action.trigger()
+    assert [m.name for m in context.project.action_models] == models

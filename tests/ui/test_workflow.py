@@ -87,7 +87,8 @@ def test_new_project_to_exported_take_and_back(qtbot, window, dialogs, settings_
     assert [c.id for c in context.project.motions] == ids
     assert all(c.path == f"motions/{c.id}.bvh" and (folder / c.path).is_file() for c in context.project.motions)
 
-    # an action model of the three, named in place
+    # an action model of the three, named in place (once their proposals are in: walks move the body)
+    qtbot.waitUntil(lambda: all(window.editor.proposals.of_motion(i) is not None for i in ids), timeout=60000)
     tree = window.motion_panel.tree
     unused = tree.group_item((UNUSED, None))
     _click(tree.viewport(), _row_point(tree, unused.child(0)))
@@ -107,11 +108,11 @@ def test_new_project_to_exported_take_and_back(qtbot, window, dialogs, settings_
     for name, trim, key, foot in WALKS:
         _set_marks(qtbot, window, name, trim, key, foot)
 
-    # the model moves the body and has a later no return; its place in the selection space
+    # the model moves the body (its walks travel, it started so) and has a later no return; its place
     _tab(window, window.action_tab)
     view = window.action_tab.view
     qtbot.waitUntil(lambda: view.model is not None and len(view.model.examples) == 3, timeout=20000)
-    _click(view.moves_body)
+    assert view.moves_body.isChecked()
     _type_into(view.no_return_spin, "0.8")
     spec = context.project.action_model("walk")
     assert spec.moves_body and spec.no_return == 0.8
