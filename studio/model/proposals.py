@@ -107,6 +107,14 @@ class ExampleProposal:
     no_return_frame: Proposed
     moves_body: bool
 
+    MARKS = ("trim", "key_frame", "base_foot", "orientation")
+    """The marks Accept sets (the no return is the model's)."""
+
+    @property
+    def weakest(self) -> tuple[str, Proposed]:
+        """The mark (name, proposal) the proposer is least sure of: the example's confidence."""
+        return min(((name, getattr(self, name)) for name in self.MARKS), key=lambda pair: pair[1].confidence)
+
 
 @dataclass(frozen=True)
 class MotionProposal:

@@ -35,9 +35,15 @@ def propose_file(path, character: Character, joint_roles: Mapping[str, str] | No
     return propose(character, on_character(character, motion, dict(joint_roles or {})))
 
 
+LOW_CONFIDENCE = 0.5
+"""A proposed mark less sure than this is shown as a guess to check (the trim of a take without a
+whole gait cycle, a jump's base foot)."""
+
+
 def matching_example(proposal: MotionProposal, clip: MotionClip) -> ExampleProposal | None:
-    """The proposed example a clip stands for: the one holding its key frame, else the one sharing
-    most frames with its trim (the first of equals); None when the proposal has none."""
+    """The proposed example a clip stands for: the one holding its key frame; else, of those lying
+    inside its trim (a whole take holds them all), the most confident (`weakest`; the first of
+    equals); else the one sharing most frames with its trim. None when the proposal has none."""
     if not proposal.examples:
         return None
     if clip.key_frame is not None:
@@ -45,12 +51,29 @@ def matching_example(proposal: MotionProposal, clip: MotionClip) -> ExamplePropo
             start, stop = example.trim.value
             if start <= clip.key_frame < stop:
                 return example
+    inside = examples_within(proposal, clip)
+    if inside:
+        return max(inside, key=lambda example: example.weakest[1].confidence)
 
     def shared(example: ExampleProposal) -> int:
         start, stop = example.trim.value
         return max(0, min(stop, clip.trim[1]) - max(start, clip.trim[0]))
 
     return max(proposal.examples, key=shared)
+
+
+def describe_accept(proposal: MotionProposal, clip: MotionClip) -> str:
+    """What Accept takes for a clip, in words: which example of how many, and how sure the proposer
+    is of it ("example 2 of 13 · confidence 0.50, low: base foot"); "" when it has none."""
+    example = matching_example(proposal, clip)
+    if example is None:
+        return ""
+    inside = examples_within(proposal, clip)
+    which = (f"example {inside.index(example) + 1} of {len(inside)}" if len(inside) > 1 and example in inside
+             else f"example {proposal.examples.index(example) + 1} of {len(proposal.examples)}")
+    name, weakest = example.weakest
+    low = f", low: {name.replace('_', ' ')}" if weakest.confidence < LOW_CONFIDENCE else ""
+    return f"{which} · confidence {weakest.confidence:.2f}{low}"
 
 
 def unset_marks(clip: MotionClip, frames: int) -> set[str]:

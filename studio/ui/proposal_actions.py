@@ -7,13 +7,15 @@ from __future__ import annotations
 from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QAction
 
-from studio.project.proposing import (accept_all_command, accept_command, matching_example, no_return_command,
-                                      proposed_no_return, split_command)
+from studio.project.proposing import (LOW_CONFIDENCE, accept_all_command, accept_command, describe_accept,
+                                      examples_within, matching_example, no_return_command, proposed_no_return,
+                                      split_command)
 
 from .actions import make_action
 from .context import ProjectContext
 from .proposer import ProposalService
 
+ACCEPT_TIP = "Set the current motion's unset marks to the proposed ones (one undo step)"
 NO_RETURN_TIP = ("Set the current motion's action model's time of no return to the proposed one, while it is the "
                  "default 0.5 (one undo step)")
 
@@ -26,8 +28,7 @@ class ProposalActions(QObject):
     def __init__(self, context: ProjectContext, service: ProposalService, parent: QObject | None = None):
         super().__init__(parent)
         self.context, self.service = context, service
-        self.accept = make_action(self, "Accept Proposed Marks", self._on_accept, "Ctrl+Return",
-                                  "Set the current motion's unset marks to the proposed ones (one undo step)")
+        self.accept = make_action(self, "Accept Proposed Marks", self._on_accept, "Ctrl+Return", ACCEPT_TIP)
         self.accept_all = make_action(self, "Accept All Proposed Marks", self._on_accept_all, "Ctrl+Shift+Return",
                                       "Set the unset marks of every motion to the proposed ones (one undo step)")
         self.split = make_action(self, "Split into Proposed Examples", self._on_split, "Ctrl+E",
@@ -59,6 +60,14 @@ class ProposalActions(QObject):
         named = f" of {motion_id}" if motion_id else ""
         self.accept.setText(f"Accept Proposed Marks{named}")
         self.accept.setEnabled(example is not None and accept_command(project, motion_id, proposal) is not None)
+        if example is None:
+            self.accept.setToolTip(ACCEPT_TIP)
+        else:
+            several = len(examples_within(proposal, project.motion(motion_id))) > 1
+            self.accept.setToolTip(f"Set {motion_id}'s unset marks to the proposed {self.accepted(motion_id)}"
+                                   + ("; Split into Proposed Examples makes one motion of each" if several else "")
+                                   + " (one undo step)")
+        self.accept.setStatusTip(self.accept.toolTip())
         self.split.setText(f"Split {motion_id} into Proposed Examples" if motion_id else "Split into Proposed Examples")
         self.split.setEnabled(proposal is not None and split_command(project, motion_id, proposal) is not None)
         self.accept_all.setEnabled(project is not None and bool(self.service.by_motion()))
@@ -81,12 +90,30 @@ class ProposalActions(QObject):
     def _push(self, command) -> bool:
         return command is not None and self.context.push(command)
 
+    def accepted(self, motion_id: str) -> str:
+        """What Accept takes for the motion: its matching example, which of how many, how sure."""
+        return describe_accept(self.service.of_motion(motion_id), self.context.project.motion(motion_id))
+
     def _on_accept(self) -> None:
         motion_id = self.context.current_motion
-        self._push(accept_command(self.context.project, motion_id, self.service.of_motion(motion_id)))
+        what = self.accepted(motion_id)
+        if self._push(accept_command(self.context.project, motion_id, self.service.of_motion(motion_id))):
+            self.context.message.emit(f"Accepted the proposed {what} of {motion_id}")
 
     def _on_accept_all(self) -> None:
-        self._push(accept_all_command(self.context.project, self.service.by_motion()))
+        project, proposals = self.context.project, self.service.by_motion()
+        command = accept_all_command(project, proposals)
+        if command is None:
+            return
+        changed = [i for i, p in proposals.items() if accept_command(project, i, p) is not None]
+        several = [i for i in changed if len(examples_within(proposals[i], project.motion(i))) > 1]
+        low = [i for i in changed
+               if matching_example(proposals[i], project.motion(i)).weakest[1].confidence < LOW_CONFIDENCE]
+        if self._push(command):
+            notes = ([f"{len(several)} take(s) hold several examples, each took its most confident one "
+                      "(Split makes one motion of each)"] * bool(several)
+                     + [f"low confidence, check: {', '.join(low)}"] * bool(low))
+            self.context.message.emit(f"{command.text}" + (f"; {'; '.join(notes)}" if notes else ""))
 
     def _on_split(self) -> None:
         motion_id = self.context.current_motion

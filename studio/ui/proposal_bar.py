@@ -8,7 +8,7 @@ import math
 from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QProgressBar, QPushButton, QSizePolicy, QWidget
 
-from studio.project.proposing import matching_example
+from studio.project.proposing import LOW_CONFIDENCE, matching_example
 
 from .context import ProjectContext
 from .proposal_actions import ProposalActions
@@ -37,9 +37,10 @@ class ProposalBar(QWidget):
         super().__init__(parent)
         self.context, self.service, self.actions = context, service, actions
         self.summary = QLabel()
-        self.summary.setWordWrap(False)
-        # a long summary or the progress bar coming and going never resizes the timeline above
-        self.summary.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
+        self.summary.setWordWrap(True)  # a long reason wraps onto a second line; the tooltip has it all
+        # two lines always: a long summary or the progress bar coming and going never resizes the timeline
+        self.summary.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Fixed)
+        self.summary.setFixedHeight(2 * self.summary.fontMetrics().lineSpacing() + 2)
         self.progress = QProgressBar()
         self.progress.setFormat("proposing marks %v of %m")
         self.progress.setFixedWidth(200)
@@ -69,27 +70,36 @@ class ProposalBar(QWidget):
         proposal = None if motion_id is None else self.service.of_motion(motion_id)
         example = None if proposal is None else matching_example(proposal, self.context.project.motion(motion_id))
         self._refresh_no_return()
+        self.summary.setStyleSheet("")
         if motion_id is None:
             self.summary.setText("")
+            self.summary.setToolTip("")
             return
         error = self.service.error_of(motion_id)
         if proposal is None:
             self.summary.setText(f"no proposal: {error}" if error else "proposing…")
-            self.summary.setToolTip("")
+            self.summary.setToolTip(self.summary.text())
             return
         if example is None:
-            self.summary.setText(f"proposed: nothing ({proposal.kind.reason})")
-            self.summary.setToolTip(proposal.kind.reason)
+            text = f"proposed: nothing ({proposal.kind.reason})"
+            self.summary.setText(text)
+            self.summary.setToolTip(text)
             return
         start, stop = example.trim.value
         yaw = math.floor(example.orientation.value + 0.5)
-        self.summary.setText(f"proposed {proposal.kind.value}, {len(proposal.examples)} example(s): "
-                             f"[{start}, {stop}) · key {example.key_frame.value} · {example.base_foot.value} foot "
-                             f"· {yaw}°")
-        lines = [f"kind ({proposal.kind.confidence:.2f}): {proposal.kind.reason}"]
-        for name in ("trim", "key_frame", "base_foot", "orientation"):
+        what = self.actions.accepted(motion_id)
+        low = example.weakest[1].confidence < LOW_CONFIDENCE
+        text = (f"proposed {proposal.kind.value}, {what}: [{start}, {stop}) · key {example.key_frame.value} · "
+                f"{example.base_foot.value} foot · {yaw}°")
+        self.summary.setText(f"⚠ {text}: check it before accepting" if low else text)
+        self.summary.setStyleSheet("color: #e8a33a" if low else "")
+        lines = [text, f"kind ({proposal.kind.confidence:.2f}): {proposal.kind.reason}"]
+        for name in example.MARKS:
             mark = getattr(example, name)
             lines.append(f"{name.replace('_', ' ')} ({mark.confidence:.2f}): {mark.reason}")
+        if len(proposal.examples) > 1:
+            lines.append(f"Accept takes this one of the {len(proposal.examples)} examples; Split into examples "
+                         "makes one motion of each")
         self.summary.setToolTip("\n".join(lines))
 
     def _refresh_no_return(self) -> None:

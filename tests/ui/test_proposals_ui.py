@@ -205,3 +205,30 @@ def test_a_model_of_accepted_walk_cycles_moves_the_body_and_one_of_jabs_does_not
     window.undo_action.trigger()
     window.undo_action.trigger()
     assert [m.name for m in context.project.action_models] == models
+
+
+def test_accept_on_a_take_of_several_examples_says_which_and_how_sure(qtbot, window, folder, data_dir):
+    """A whole take holds several proposed examples: the line, the button's tooltip and the status
+    after the click name the one Accept takes (of how many) and its confidence; a low one is flagged
+    before the click. Each Accept is one undo step."""
+    show_active(qtbot, window)
+    service, (kick, walk), _ = _imported(window, qtbot, folder, data_dir, KICK, WALK)
+    context, bar = window.context, window.editor.proposal_bar
+    for motion_id, count, low in ((walk, 5, False), (kick, 3, True)):
+        window_click(window.motion_panel.tree.viewport(), _row(window, motion_id))
+        assert context.current_motion == motion_id
+        before = project_to_dict(context.project)
+        line = bar.summary.text()
+        assert f"example 1 of {count} · confidence {0.2 if low else 0.9:.2f}" in line
+        assert line.startswith("⚠") == low and ("check it before accepting" in line) == low
+        assert "Split into Proposed Examples makes one motion of each" in bar.accept_button.toolTip()
+        assert f"Accept takes this one of the {count} examples" in bar.summary.toolTip()
+        qtbot.mouseClick(bar.accept_button, Qt.MouseButton.LeftButton)
+        first = service.of_motion(motion_id).examples[0]
+        clip = context.project.motion(motion_id)
+        assert clip.trim == first.trim.value and clip.key_frame == first.key_frame.value
+        message = window.statusBar().currentMessage()
+        assert message.startswith(f"Accepted the proposed example 1 of {count}") and message.endswith(motion_id)
+        assert (", low: " in message) == low
+        window.undo_action.trigger()
+        assert project_to_dict(context.project) == before
