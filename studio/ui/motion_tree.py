@@ -18,13 +18,21 @@ MIME_TYPE = "application/x-studio-motions"
 """What a drag of rows carries: JSON {"motions": [ids], "sources": [group keys]}."""
 
 
+def _counted(n: int, noun: str) -> str:
+    return f"{n} {noun}{'' if n == 1 else 's'}"
+
+
 def motion_groups(project) -> list[tuple[tuple[str, str | None], str, list[str]]]:
-    """(group key, title, motion ids): the pose model, each action model, then the unused motions."""
-    posed = list(dict.fromkeys(e.motion for e in project.pose_model.examples))
-    groups = [((POSE, None), "Pose model", posed)]
-    groups += [((ACTION, m.name), f"Action: {m.name}", list(m.examples)) for m in project.action_models]
+    """(group key, title, motion ids): the pose model, each action model, then the unused motions;
+    each title says how many examples (poses, examples, motions) the group holds."""
+    poses = project.pose_model.examples
+    posed = list(dict.fromkeys(e.motion for e in poses))
+    groups = [((POSE, None), f"Pose model · {_counted(len(poses), 'pose')}", posed)]
+    groups += [((ACTION, m.name), f"Action: {m.name} · {_counted(len(m.examples), 'example')}", list(m.examples))
+               for m in project.action_models]
     used = {i for _, _, ids in groups for i in ids}
-    return groups + [((UNUSED, None), "Unused", [c.id for c in project.motions if c.id not in used])]
+    unused = [c.id for c in project.motions if c.id not in used]
+    return groups + [((UNUSED, None), f"Unused · {_counted(len(unused), 'motion')}", unused)]
 
 
 class _NameDelegate(QStyledItemDelegate):
@@ -72,8 +80,10 @@ class MotionTree(QTreeWidget):
         header = self.header()
         header.setStretchLastSection(False)
         header.setSectionResizeMode(0, QHeaderView.ResizeMode.Stretch)  # long ids elide, frames and key stay
-        for column in (1, 2):
-            header.setSectionResizeMode(column, QHeaderView.ResizeMode.ResizeToContents)
+        for column, label in ((1, "frames"), (2, "key")):  # wide enough for 5 digits and the label, always:
+            header.setSectionResizeMode(column, QHeaderView.ResizeMode.Fixed)  # (to contents sees only rows shown)
+            digits = self.fontMetrics().horizontalAdvance("00000")
+            header.resizeSection(column, max(digits, header.fontMetrics().horizontalAdvance(label)) + 14)
         self._shown: list | None = None
 
     # --- filling --------------------------------------------------------------------------------
@@ -101,7 +111,8 @@ class MotionTree(QTreeWidget):
         return motion_id, clip.trim, clip.key_frame, clip.path, clip.label, missing
 
     def _add_group(self, key, title: str, rows) -> None:
-        group = QTreeWidgetItem(self, [title, str(len(rows)), ""])
+        group = QTreeWidgetItem(self, [title])
+        group.setFirstColumnSpanned(True)  # the count is in the title, never read as frames
         group.setData(0, GROUP_ROLE, key)
         flags = Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsDropEnabled
         if key[0] == ACTION:

@@ -32,7 +32,7 @@ def test_a_file_from_the_dialog_is_one_undoable_step(qtbot, window, folder, dial
     assert project.motion_path(clip.id).read_bytes() == (data_dir / KICK).read_bytes()
     assert window.context.current_motion == clip.id and window.isWindowModified()
     unused = window.motion_panel.tree.topLevelItem(window.motion_panel.tree.topLevelItemCount() - 1)
-    assert unused.text(0) == "Unused" and unused.child(0).text(0) == clip.id
+    assert unused.text(0) == "Unused · 1 motion" and unused.child(0).text(0) == clip.id
     assert window.undo_action.text() == f"Undo Add motion {clip.id}"
     window.undo_action.trigger()
     assert clip.id not in [c.id for c in project.motions] and window.context.current_motion is None

@@ -33,7 +33,7 @@ def test_opens_the_project_at_once_builds_in_the_background_and_draws_the_select
     tree = window.motion_panel.tree
     titles = [tree.topLevelItem(i).text(0) for i in range(tree.topLevelItemCount())]
     assert titles == [title for _, title, _ in motion_groups(project)]  # the window shows it at once
-    assert titles[0] == "Pose model" and len(titles) == len(project.action_models) + 2
+    assert titles[0].startswith("Pose model · ") and len(titles) == len(project.action_models) + 2
     assert window.context.built is None and window.build_label.text() == "building…"
     opened = time.perf_counter()
     qtbot.waitUntil(lambda: window.build_label.text().startswith("built: pose model k="), timeout=30000)
@@ -158,3 +158,4 @@ def test_save_as_keeps_the_motion_files_reachable(qtbot, window, folder, tmp_pat
     assert [moved.motion_path(c.id) for c in moved.motions] == [window.context.project.motion_path(c.id)
                                                                  for c in moved.motions]
     assert window.windowTitle().startswith("b[*]")
+

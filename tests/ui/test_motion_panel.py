@@ -201,3 +201,20 @@ def test_an_unreadable_motion_file_is_named_and_nothing_breaks(jab, tmp_path):
     assert messages and messages[-1].startswith(f"{bad}, line ")
     jab.context.select_motion("jab1")  # the others still show
     assert jab.editor.timeline.plot.isEnabled() and jab.figure.visible
+
+
+def test_group_titles_count_what_each_group_holds(qtbot, jab):
+    """The pose model's title counts its poses (a motion may hold two), an action model's its examples;
+    the frames and key columns fit five digits and their labels, whatever rows are scrolled into view."""
+    tree, context = jab.motion_panel.tree, jab.context
+    project = context.project
+    titles = lambda: [g.text(0) for g in tree.groups()]  # noqa: E731
+    assert titles()[:2] == ["Pose model · 12 poses", "Action: jab · 3 examples"]
+    assert titles()[-1] == "Unused · 0 motions" and all(g.isFirstColumnSpanned() for g in tree.groups())
+    context.push(commands.add_pose_example(project, "pose0", 40, len(project.pose_model.examples)))
+    assert titles()[0] == "Pose model · 13 poses" and tree.groups()[0].childCount() == 12  # pose0 holds two
+    jab.undo()
+    assert titles()[0] == "Pose model · 12 poses"
+    metrics = tree.fontMetrics()
+    for column, label in ((1, "frames"), (2, "key")):
+        assert tree.columnWidth(column) > max(metrics.horizontalAdvance("00000"), metrics.horizontalAdvance(label))
