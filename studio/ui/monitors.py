@@ -27,7 +27,7 @@ class ValueBars(QWidget):
     def __init__(self, names: list[str] | None = None, parent=None):
         super().__init__(parent)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
-        self.setMinimumWidth(220)
+        self.setMinimumWidth(170)  # two columns of bars fit beside the takes in a 1280-pixel window
         self.names: list[str] = []
         self.values = np.zeros(0)
         self.enabled_rows = 0

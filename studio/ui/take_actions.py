@@ -42,18 +42,15 @@ class TakeActions:
     def recording(self) -> bool:
         return self.session is not None and self.session.recorder is not None
 
-    def say(self, text: str) -> None:
-        self.panel.message.setText(text)
-
     def start(self, source: str) -> None:
         """Record the session's steps; `source` names what drives it (a device, the sliders)."""
         if self.session is None or self.context.project is None or self.context.project.folder is None:
             self.panel.set_recording(False)
-            self.say("Open (or save) a project first: takes go into its folder.")
+            self.panel.say("Open (or save) a project first: takes go into its folder.")
             return
         self.session.start_recording(source)
         self.panel.set_recording(True)
-        self.say("Recording…")
+        self.panel.say("Recording…")
 
     def stop(self) -> dict | None:
         """Save the take into the project's takes/ and add its record (undoable); the record."""
@@ -62,13 +59,13 @@ class TakeActions:
         if recorder is None:
             return None
         if not len(recorder.take):
-            self.say("Nothing was recorded.")
+            self.panel.say("Nothing was recorded.")
             return None
         project = self.context.project
         record = recorder.save(project.folder, next_take_stem(project.folder / TAKES), self.built.character,
                                self.built.capture_fps)
         self.context.push(commands.add_take(project, record))
-        self.say(f"Saved {record['file']} ({record['frames']} frames).")
+        self.panel.say(f"Saved {record['file']} ({record['frames']} frames).")
         return record
 
     def discard(self, reason: str) -> None:
@@ -76,7 +73,7 @@ class TakeActions:
         if self.recording:
             self.session.stop_recording()
             self.panel.set_recording(False)
-            self.say(reason)
+            self.panel.say(reason)
 
     def replay(self, index: int) -> None:
         """Replay a take's controls from the start at real speed."""
@@ -84,23 +81,23 @@ class TakeActions:
         if self.session is None:
             return
         if "controls" not in record:
-            self.say(f"{record['file']} has no controls file to replay.")
+            self.panel.say(f"{record['file']} has no controls file to replay.")
             return
         try:
             steps = read_controls_jsonl(self.context.project.path(record["controls"]), self.built.pose.k,
                                         self.session.controller.max_phi)
         except (ValueError, OSError) as error:
-            self.say(str(error))
+            self.panel.say(str(error))
             return
         self.session.replay(steps)
         self.replaying = True
-        self.say(f"Replaying {record['file']}…")
+        self.panel.say(f"Replaying {record['file']}…")
 
     def refresh(self) -> None:
         """Say when a replay has finished."""
         if self.replaying and self.session is not None and self.session.playback is None:
             self.replaying = False
-            self.say("Replay finished.")
+            self.panel.say("Replay finished.")
 
     def export(self, index: int, path: Path, fps: float, target: Path | None = None) -> None:
         """Write a take to `path` as BVH at `fps` frames per second of its real time, on the
@@ -114,10 +111,10 @@ class TakeActions:
                 motion = retarget_take(motion, character, target_rig(target))
             bvh.save(motion, path)
         except (ValueError, OSError) as error:
-            self.say(f"Could not export {record['file']}: {error}")
+            self.panel.say(f"Could not export {record['file']}: {error}")
             return
         onto = "" if target is None else f" on the skeleton of {target.name}"
-        self.say(f"Exported {record['file']} to {path}{onto} ({motion.num_frames} frames at {fps:g} fps).")
+        self.panel.say(f"Exported {record['file']} to {path}{onto} ({motion.num_frames} frames at {fps:g} fps).")
 
     def open_export(self, index: int) -> ExportDialog:
         """The export dialog for a take (file, frame rate: the project's capture rate by default)."""

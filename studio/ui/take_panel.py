@@ -1,8 +1,8 @@
 """Record / stop, the project's takes, replay and export."""
 from __future__ import annotations
 
-from PySide6.QtCore import Signal
-from PySide6.QtWidgets import QGridLayout, QGroupBox, QLabel, QListWidget, QPushButton
+from PySide6.QtCore import Qt, Signal
+from PySide6.QtWidgets import QGridLayout, QGroupBox, QLabel, QListWidget, QPushButton, QSizePolicy
 
 
 class TakePanel(QGroupBox):
@@ -30,6 +30,10 @@ class TakePanel(QGroupBox):
         self.export.setToolTip("Write the selected take as a BVH file, at a frame rate you choose")
         self.message = QLabel()
         self.message.setWordWrap(True)
+        # three lines, whatever it says: a new message never moves the buttons (its tooltip holds it whole)
+        self.message.setAlignment(Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignTop)
+        self.message.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Fixed)
+        self.message.setFixedHeight(3 * self.message.fontMetrics().lineSpacing() + 2)
         layout = QGridLayout(self)
         layout.setContentsMargins(6, 4, 6, 4)
         layout.addWidget(self.record, 0, 0)
@@ -53,6 +57,11 @@ class TakePanel(QGroupBox):
             detail = f" · {frames} frames, {take.get('duration_s', 0):.1f} s" if frames else ""
             self.takes.addItem(f"{take['file']}{detail}")
         self.takes.setCurrentRow(len(takes) - 1)
+
+    def say(self, text: str) -> None:
+        """The latest outcome (recording, saved, exported, why not) under the buttons."""
+        self.message.setText(text)
+        self.message.setToolTip(text)
 
     def set_recording(self, recording: bool) -> None:
         self.record.blockSignals(True)

@@ -159,3 +159,16 @@ def test_save_as_keeps_the_motion_files_reachable(qtbot, window, folder, tmp_pat
                                                                  for c in moved.motions]
     assert window.windowTitle().startswith("b[*]")
 
+
+def test_the_window_keeps_its_size_through_every_tab(qtbot, window, demo_or_small):
+    """At the default 1280 × 800, no tab asks for more room than the window has: switching tabs never
+    grows it (the performance tab's monitors and side column used to make it 1401 wide)."""
+    window.resize(1280, 800)
+    window.show()
+    qtbot.waitExposed(window)
+    open_built(qtbot, window, demo_or_small)
+    assert window.minimumSizeHint().width() <= 1280
+    for index in [*range(window.tabs.count()), 0]:
+        window.tabs.setCurrentIndex(index)
+        qtbot.wait(50)
+        assert (window.width(), window.height()) == (1280, 800), window.tabs.tabText(index)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from gui_helpers import shown_performance_tab
 from PySide6.QtCore import QPointF, Qt
-from PySide6.QtWidgets import QDialogButtonBox
+from PySide6.QtWidgets import QApplication, QDialogButtonBox
 
 from studio.motion import bvh
 from studio.runtime.controller import ActionState
@@ -136,8 +136,10 @@ def test_a_replayed_recording_drives_the_character_and_the_monitors(tab, qtbot, 
 def test_record_stop_export_and_undo(tab, qtbot, tmp_path):
     run = manual_ticks(tab, dt=1 / 50)
     tab.sliders.theta[1].setValue(-60)
+    placed = lambda: [w.geometry() for w in (tab.takes.record, tab.takes.replay, tab.takes.message)]  # noqa: E731
+    still = placed()
     qtbot.mouseClick(tab.takes.record, Qt.MouseButton.LeftButton)
-    assert tab.take_actions.recording
+    assert tab.take_actions.recording and tab.takes.message.text() == "Recording…"
     run(75)
     qtbot.mouseClick(tab.takes.record, Qt.MouseButton.LeftButton)
     assert not tab.take_actions.recording
@@ -161,6 +163,9 @@ def test_record_stop_export_and_undo(tab, qtbot, tmp_path):
     assert motion.frame_time == pytest.approx(1 / 60, abs=1e-9) and motion.num_frames == 90  # 1.48 s at 60 fps
     assert motion.skeleton.names == tab.context.built.character.skeleton.names
     assert "90 frames at 60 fps" in tab.takes.message.text()
+    QApplication.processEvents()
+    assert placed() == still  # whatever the message says, on one line or three, nothing moves
+    assert tab.takes.message.toolTip() == tab.takes.message.text()
     tab.take_actions.replay(0)
     out = run(5)
     assert tab.session.playback is not None and tab.session.controls.theta[1] == pytest.approx(-0.6)
