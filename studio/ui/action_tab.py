@@ -47,8 +47,8 @@ class TimelineStrip(pg.PlotWidget):
         self.hideButtons()
         self.getAxis("left").hide()
         self.setLabel("bottom", "normalised action time t")
-        self.setToolTip("Every example on one time axis, aligned at the key pose; drag the orange line to set "
-                        "the time of no return")
+        self.setToolTip("Every example on one time axis, aligned at the key pose: each row's curve is the speed of "
+                        "its fastest joint (one scale for all rows); drag the orange line to set the time of no return")
         self.setMinimumHeight(150)
         self.region = pg.LinearRegionItem((0.5, 1.0), movable=False, brush=(*NO_RETURN_COLOR, 35),
                                           pen=pg.mkPen(None))
@@ -78,7 +78,8 @@ class TimelineStrip(pg.PlotWidget):
         for i, (speed, label) in enumerate(zip(speeds, labels)):
             base = m - 1 - i
             curve = pg.PlotDataItem(t, base + 0.05 + scale * speed, pen=pg.mkPen(CURVE_COLOR, width=1.5))
-            text = pg.TextItem(f"{label} · peak {speed.max():.1f} m/s", color=(210, 210, 220), anchor=(0, 0),
+            text = pg.TextItem(f"{label} · fastest joint: {speed.max():.1f} m/s at most", color=(210, 210, 220),
+                               anchor=(0, 0),
                                fill=(30, 32, 38, 170))
             text.setPos(0.005, base + 1.0)
             self.curves.append(curve)

@@ -5,7 +5,7 @@ from gui_helpers import drag, drawn_pixels, open_context
 
 from studio.project import commands
 from studio.ui.action_models_tab import ActionModelsTab
-from studio.ui.action_tab import ActionModelTab
+from studio.ui.action_tab import ActionModelTab, fastest_joint_speed
 
 
 @pytest.fixture
@@ -50,7 +50,11 @@ def test_timeline_aligns_examples_at_the_key_time(qtbot, context):
     x, _ = strip.marks.getData()
     np.testing.assert_allclose(x, [turn.t_key] * 3)
     assert strip.line.value() == pytest.approx(0.3) and strip.region.getRegion() == pytest.approx((0.3, 1.0))
-    assert strip.labels[1].toPlainText().startswith("turn1 · frames 0–135 · key 75 · peak ")
+    label = strip.labels[1].toPlainText()
+    peak = float(label.split("fastest joint: ")[1].split(" m/s")[0])
+    assert label == f"turn1 · frames 0–135 · key 75 · fastest joint: {peak:.1f} m/s at most"
+    assert peak == pytest.approx(float(fastest_joint_speed(turn, turn.examples[1], np.linspace(0, 1, 241)).max()),
+                                 abs=0.05)
 
 
 def test_dragging_no_return_is_one_command_and_undo_restores(qtbot, context):
