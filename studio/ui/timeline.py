@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 import pyqtgraph as pg
+from scipy.ndimage import median_filter
 from PySide6.QtCore import QElapsedTimer, QSignalBlocker, Qt, QTimer
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSpinBox, QStyle, QVBoxLayout, QWidget
 
@@ -27,6 +28,33 @@ TRIM_BRUSH = pg.mkBrush(90, 150, 230, 45)
 TRIM_PEN = pg.mkPen((90, 150, 230), width=2)
 TRIM_HOVER_PEN = pg.mkPen((90, 150, 230), width=4)
 TRIM_HOVER_BRUSH = pg.mkBrush(90, 150, 230, 70)
+
+
+SPIKE_FRAMES = 7
+SPIKE_FACTOR = 2.0
+"""A value more than SPIKE_FACTOR times the highest of the curve's running median over SPIKE_FRAMES
+frames is a spike of a frame or two (a CMU take's T-pose first frame jumping into its motion: 80 m/s
+where the take peaks at 4): drawn, clipped, but it never sets the axis scale. A real peak of a few
+frames stays well under it."""
+
+
+def shown_range(trim: tuple[int, int], frames: int) -> tuple[int, int]:
+    """The frames the timeline opens on: the whole file for a whole-file clip, else the clip's
+    trim with half its length on either side (a clip split from a long take shows its own range)."""
+    start, stop = trim
+    if (start, stop) == (0, frames):
+        return 0, frames
+    margin = (stop - start) // 2
+    return max(0, start - margin), min(frames, stop + margin)
+
+
+def axis_span(values: np.ndarray) -> tuple[float, float]:
+    """(low, high) of a curve for its axis, without its spikes (`SPIKE_FACTOR`)."""
+    if len(values) == 0:
+        return 0.0, 0.0
+    smooth = median_filter(values, size=min(SPIKE_FRAMES, len(values)), mode="mirror")
+    kept = values[np.abs(values) <= SPIKE_FACTOR * np.abs(smooth).max() + 1e-9]
+    return float(kept.min()), float(kept.max())
 
 
 def held(region: pg.LinearRegionItem) -> bool:
@@ -163,15 +191,16 @@ class TimelineView(QWidget):
             self.trim.setBounds((0, frames))
         with QSignalBlocker(self.frame_box):
             self.frame_box.setRange(0, frames - 1)
-        self.plot.setXRange(0, frames, padding=0.02)
+        self.plot.setXRange(*shown_range(self._clip().trim, frames), padding=0.02)
         self._show_curves()
         self._on_frame_changed(self.context.frame)
 
     def _show_curves(self) -> None:
         """The picked effectors' curves of the picked quantity, in the motion's local frame at its
-        trim start (m, m/s); the y axis fits them. (No local frame changes a height, a speed or a
-        reach: its origin is on the ground and it turns about y, so a new trim, base foot or
-        orientation leaves the curves as they are.)"""
+        trim start (m, m/s); the y axis fits them over the frames shown, spikes of one or two frames
+        left out (`axis_span`). (No local frame changes a height, a speed or a reach: its origin is
+        on the ground and it turns about y, so a new trim, base foot or orientation leaves the curves
+        as they are.)"""
         if self.motion_id is None or not self.plot.isEnabled():
             return
         quantity, shown = self.picker.quantity, self.picker.effectors
@@ -181,13 +210,15 @@ class TimelineView(QWidget):
         frame = local_frame(character, motion, clip.trim[0], clip.base_foot,
                             None if clip.orientation == "auto" else float(clip.orientation))
         low, high = 0.0, 0.5 if quantity == "speed" else 0.2
+        start, stop = shown_range(clip.trim, len(positions))
         for name, curve in self.curves.items():
             curve.setVisible(name in shown)
             if name not in shown:
                 continue
             values = effector_curve(positions, character.roles, frame, motion.frame_time, name, quantity)
             curve.setData(np.arange(len(values)), values)
-            low, high = min(low, float(values.min())), max(high, float(values.max()))
+            span = axis_span(values[start:stop])
+            low, high = min(low, span[0]), max(high, span[1])
         self.plot.setYRange(low, high, padding=0.05)
         self._refresh_marks()  # the pose examples' marks sit near the top
 

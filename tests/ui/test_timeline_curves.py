@@ -95,3 +95,35 @@ def test_the_playhead_keeps_its_own_colour_when_hovered(qtbot, tab):
     assert hovered == timeline_module.PLAYHEAD_HOVER_PEN.color()  # not pyqtgraph's red
     for colour in (timeline_module.PLAYHEAD_PEN.color(), hovered):
         assert min(_distance(colour, mark) for mark in marks) > 100  # RGB distance: no mark's colour
+
+
+def test_a_split_clip_opens_on_its_own_range(qtbot, tab):
+    """jab_1 is frames 11–52 of a 230-frame take: the timeline shows its range with half its length
+    either side, not the whole take; a whole-file clip shows the whole file."""
+    context = tab.context
+    context.select_motion("jab_1")
+    start, stop = context.project.motion("jab_1").trim
+    frames = len(context.positions("jab_1"))
+    assert stop - start < frames / 3
+    low, high = tab.timeline.plot.getViewBox().viewRange()[0]
+    margin = 0.02 * (stop + (stop - start) // 2 - max(0, start - (stop - start) // 2)) + 1
+    assert low == pytest.approx(max(0, start - (stop - start) // 2), abs=margin)
+    assert high == pytest.approx(stop + (stop - start) // 2, abs=margin)
+    assert timeline_module.shown_range((0, frames), frames) == (0, frames)
+
+
+def test_a_spike_of_a_frame_or_two_never_sets_the_axis(data_dir):
+    """CMU 01_01 starts on a T-pose: its first two frames jump into the motion at 720–1440 units/s (40–80 m/s
+    at its scale) where the take never passes 75 units/s after; the axis fits the take, not the jump.
+    A real peak of three frames still sets it."""
+    from studio.motion import bvh
+
+    motion = bvh.load(data_dir / "cmu" / "jump" / "01_01.bvh")
+    positions = motion.global_positions()  # (F, J, 3): its fastest joint's speed at each frame
+    speed = np.linalg.norm(np.gradient(positions, motion.frame_time, axis=0), axis=-1).max(axis=1)
+    assert speed[:2].min() > 9 * speed[2:].max()  # the T-pose frames
+    low, high = timeline_module.axis_span(speed)
+    assert high == pytest.approx(speed[2:].max()) and low == pytest.approx(speed.min())
+    peaked = speed.copy()
+    peaked[1000:1003] = 1.5 * speed[2:].max()
+    assert timeline_module.axis_span(peaked[2:])[1] == pytest.approx(1.5 * speed[2:].max())
