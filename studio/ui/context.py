@@ -18,6 +18,7 @@ from studio.project.build import BuiltProject, clip_motion
 from studio.project.commands import Command
 from studio.project.errors import UnrecordedEdit
 from studio.project.importing import project_character, relocated_paths
+from studio.project.new_folder import create_project
 
 from .drag import Previews
 from .model_builder import ModelBuilder
@@ -90,10 +91,9 @@ class ProjectContext(QObject):
             self.builder.rebuild()
 
     def new(self, folder: Path) -> None:
-        """Create an empty project (its project.json) in ``folder`` and open it."""
-        project = Project()
-        save_project(project, folder)
-        self.set_project(project)
+        """Create an empty project (its project.json) in ``folder``, made if missing, and open it;
+        `ProjectError` says why not (`create_project`)."""
+        self.set_project(create_project(folder))
 
     def save(self) -> Path:
         """Write project.json (atomically) and drop the autosave; raises ProjectError."""

@@ -37,9 +37,9 @@ class ExportDialog(QDialog):
         self.rig.setToolTip("A BVH file of another rig (CMU, Mixamo, 3ds Max…): the take is mapped onto its "
                             "skeleton by joint roles, in its proportions, channel orders and units, feet on the floor")
         self.form = QFormLayout(self)
-        self.form.addRow("File", _with_browse(self.file, self._browse))
+        self.form.addRow("File", with_browse(self.file, self._browse))
         self.form.addRow("Frame rate", self.rate)
-        self.form.addRow("Skeleton", _with_browse(self.rig, self._browse_rig))
+        self.form.addRow("Skeleton", with_browse(self.rig, self._browse_rig))
         self.buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel)
         self.buttons.accepted.connect(self.accept)
         self.buttons.rejected.connect(self.reject)
@@ -75,7 +75,7 @@ class ExportDialog(QDialog):
         self.buttons.button(QDialogButtonBox.StandardButton.Ok).setEnabled(bool(text.strip()))
 
 
-def _with_browse(line: QLineEdit, browse) -> QWidget:
+def with_browse(line: QLineEdit, browse) -> QWidget:
     """A file name's line edit with its Browse… button, as one form field."""
     button = QPushButton("Browse…")
     button.setToolTip("Choose the file in a dialog")

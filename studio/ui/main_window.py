@@ -25,6 +25,7 @@ from .editor_tab import EditorTab
 from .help import HelpMenu
 from .importer import BVH_FILTER, import_files
 from .motion_panel import MotionPanel
+from .new_project_dialog import ask_new_project_folder
 from .performance_tab import PerformanceTab
 from .recent import RecentProjects
 from .pose_tab import PoseModelTab
@@ -221,19 +222,15 @@ class MainWindow(QMainWindow):
     def new_project(self) -> bool:
         if not self.confirm_discard():
             return False
-        folder = QFileDialog.getExistingDirectory(self, "Folder of the new project")
-        if not folder:
-            return False
-        if project_file(folder).exists():
-            QMessageBox.critical(self, "Cannot create project", f"{project_file(folder)}\n\nalready holds a "
-                                 "project: open it instead.")
+        folder = ask_new_project_folder(self)
+        if folder is None:
             return False
         try:
-            self.context.new(Path(folder))
-        except (ProjectError, OSError) as error:
-            QMessageBox.critical(self, "Cannot create project", f"{folder}\n\n{error}")
+            self.context.new(folder)
+        except ProjectError as error:  # refused, or the system's reason; nothing is left half-made
+            QMessageBox.critical(self, "Cannot create project", str(error))
             return False
-        self.recent.remember(Path(folder))
+        self.recent.remember(folder)
         return True
 
     def save(self) -> bool:

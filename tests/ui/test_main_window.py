@@ -172,3 +172,42 @@ def test_the_window_keeps_its_size_through_every_tab(qtbot, window, demo_or_smal
         window.tabs.setCurrentIndex(index)
         qtbot.wait(50)
         assert (window.width(), window.height()) == (1280, 800), window.tabs.tabText(index)
+
+
+def test_the_new_project_dialog_takes_a_new_or_empty_folder_and_says_why_not(qtbot, tmp_path):
+    from PySide6.QtCore import Qt
+    from PySide6.QtTest import QTest
+    from PySide6.QtWidgets import QDialogButtonBox
+
+    from studio.ui.new_project_dialog import NewProjectDialog
+
+    (tmp_path / "busy").mkdir()
+    (tmp_path / "busy" / "notes.txt").write_text("mine")
+    dialog = NewProjectDialog(start=tmp_path / "busy")
+    qtbot.addWidget(dialog)
+    dialog.show()
+    ok = dialog.buttons.button(QDialogButtonBox.StandardButton.Ok)
+    assert "is not empty and holds no project" in dialog.status.text() and not ok.isEnabled()
+    for typed, words, enabled in (("/", "is the root of the file system", False),
+                                  (str(tmp_path / "show" / "puppet"), "Makes the folder", True),
+                                  (str(tmp_path), "is not empty", False)):
+        dialog.line.selectAll()
+        QTest.keyClicks(dialog.line, typed)
+        assert words in dialog.status.text() and ok.isEnabled() == enabled, typed
+    dialog.line.setText(str(tmp_path / "show" / "puppet"))
+    qtbot.mouseClick(ok, Qt.MouseButton.LeftButton)
+    assert dialog.result() == dialog.DialogCode.Accepted and dialog.folder == tmp_path / "show" / "puppet"
+    assert not (tmp_path / "show").exists()  # the dialog only chooses; File ▸ New Project makes it
+
+
+def test_new_project_makes_a_missing_folder_and_refuses_an_unwritable_one(window, tmp_path, dialogs, folder):
+    assert window.open_project(folder)
+    dialogs.folder = "/proc/studio-test/new"
+    assert not window.new_project()
+    [(title, text)] = dialogs.errors
+    assert title == "Cannot create project" and text.startswith("cannot create the project in /proc/studio-test/new")
+    assert window.context.project.folder == folder and not os.path.exists("/proc/studio-test")
+    dialogs.folder = str(tmp_path / "shows" / "puppet")
+    assert window.new_project()
+    assert window.context.project.folder == tmp_path / "shows" / "puppet"
+    assert load_project(tmp_path / "shows" / "puppet").motions == []

@@ -44,6 +44,8 @@ def dialogs(monkeypatch) -> Dialogs:
     monkeypatch.setattr(QMessageBox, "question", stub.question)
     monkeypatch.setattr(QFileDialog, "getOpenFileNames", lambda *a, **k: (list(stub.files), ""))
     monkeypatch.setattr(QFileDialog, "getExistingDirectory", lambda *a, **k: stub.folder)
+    monkeypatch.setattr("studio.ui.main_window.ask_new_project_folder",
+                        lambda parent: Path(stub.folder) if stub.folder else None)  # File ▸ New Project's dialog
     return stub
 
 
