@@ -8,7 +8,7 @@ import numpy as np
 from studio.model.character import Character
 from studio.runtime.timing import FrameMeter
 
-from .viewport import SkeletonView
+from .viewport import SkeletonView, framed_points
 
 KEY_POSE_COLOR = (0.95, 0.25, 0.2, 1.0)
 KEY_POSE_ALPHA = 0.4
@@ -57,10 +57,15 @@ class PerformanceStage:
         self._camera = None
 
     def frame_character(self) -> None:
-        """Fill the view with the character, centred over its pelvis (View ▸ Frame Character, F)."""
+        """Fill the view with the character and its key pose while shown, centred between their
+        pelvises (View ▸ Frame Character, F): the ghost is never cut off at the view's edge."""
         if self.figure is not None and self.figure.visible:
-            self.view.frame_character(self.figure, self._pelvis)
-            self._camera = self.figure.positions[self._pelvis].copy()
+            self.view.frame_character(self.figure, self._pelvis, (self.key_figure,))
+            self._camera = self._centre()
+
+    def _centre(self) -> np.ndarray:
+        """Where the camera looks: between the pelvises of the character and its key pose while shown."""
+        return framed_points([self.figure, self.key_figure], self._pelvis)[1]
 
     def show(self, positions: np.ndarray, key: np.ndarray | None, pelvis: int, dt: float,
              arrivals: list[float]) -> None:
@@ -76,19 +81,19 @@ class PerformanceStage:
             if key is not None:
                 self.key_figure.set_pose(key)
         self._pelvis = pelvis
-        changed |= self._follow(positions[pelvis], dt)
+        changed |= self._follow(self._centre(), dt)
         if changed:  # else nothing is painted
             self._unpainted.extend(arrivals)
             self._drawn = True
             self.view.paint_now()
 
-    def _follow(self, pelvis: np.ndarray, dt: float) -> bool:
-        """Ease the camera toward the pelvis over the ground (time constant FOLLOW_S); True if it
+    def _follow(self, centre: np.ndarray, dt: float) -> bool:
+        """Ease the camera toward `centre` over the ground (time constant FOLLOW_S); True if it
         moved. The first pose (and the first after a reset) is framed."""
         if self._camera is None:
             self.frame_character()
             return True
-        step = (pelvis - self._camera) * min(1.0, dt / FOLLOW_S)
+        step = (centre - self._camera) * min(1.0, dt / FOLLOW_S)
         if np.abs(step).max() < 1e-5:
             return False
         self._camera += step

@@ -136,6 +136,13 @@ class Figure:
         self.scene.remove_figure(self)
 
 
+def framed_points(figures: list[Figure], pelvis: int) -> tuple[np.ndarray, np.ndarray]:
+    """The body outlines (N, 3) of the shown figures (the first always) and the mean of their pelvises."""
+    shown = [f for i, f in enumerate(figures) if i == 0 or f.visible]
+    points = np.vstack([f.shape.outline(f.positions) for f in shown])
+    return points, np.mean([f.positions[pelvis] for f in shown], axis=0)
+
+
 class SceneMixin(GLViewMixin):
     """Characters on a ground under pyqtgraph's orbit camera; framing keeps the character large."""
 
@@ -190,7 +197,7 @@ class SceneMixin(GLViewMixin):
 class SkeletonView(SceneMixin, QOpenGLWindow):
     """The live 3D view (put `widget`, its window container, into layouts), with an optional
     local-frame marker on the ground. `frame_character(figure)` frames a figure's body (centred over
-    its pelvis) and keeps it framed through resizes until the user orbits or zooms."""
+    its pelvis; with the figures beside it, all of them) and keeps it framed through resizes until the user orbits or zooms."""
 
     def __init__(self, parent: QWidget | None = None):
         super().__init__(QOpenGLWindow.UpdateBehavior.NoPartialUpdate, _nursery())
@@ -201,16 +208,18 @@ class SkeletonView(SceneMixin, QOpenGLWindow):
         self.widget.setMinimumSize(160, 120)
         self.widget.setToolTip("Left-drag orbits, the wheel zooms")
         self._furnish()
-        self._framed: tuple[Figure, int] | None = None
+        self._framed: tuple[Figure, int, tuple[Figure, ...]] | None = None
         self.frame_marker = gl.GLLinePlotItem(mode="lines", color=(1.0, 0.75, 0.2, 1.0), width=3.0)
         self.frame_marker.setDepthValue(5)
         self.frame_marker.translate(0.0, 0.0, 0.004)  # just above the floor
         self.addItem(self.frame_marker)
         self.frame_marker.setVisible(False)
 
-    def frame_character(self, figure: Figure, pelvis: int) -> None:
-        self._framed = figure, pelvis
-        self.frame(figure.shape.outline(figure.positions), figure.positions[pelvis])
+    def frame_character(self, figure: Figure, pelvis: int, beside: tuple[Figure, ...] = ()) -> None:
+        """Frame the figure's body, and those of the `beside` figures shown (a key-pose ghost), centred
+        over their pelvises."""
+        self._framed = figure, pelvis, beside
+        self.frame(*framed_points([figure, *beside], pelvis))
 
     def show_frame(self, origin: np.ndarray, yaw: float, length: float = 0.5) -> None:
         """Mark a local frame on the ground: its origin and its facing direction (z)."""

@@ -122,5 +122,7 @@ def test_the_camera_follows_a_walk_smoothly(qtbot, shown):
     assert steps.max() < 0.03  # no jumps: at most 3 cm a frame (1.8 m/s)
     for _ in range(60):
         tab.tick()
-    centre = tab.stage.view.opts["center"]
-    assert np.linalg.norm(np.array([centre.x(), centre.y()]) - pelvis[-1]) < 0.05  # it caught up
+    centre, stage = tab.stage.view.opts["center"], tab.stage
+    assert stage.key_figure.visible  # idle again: the key pose shows, the camera frames both
+    between = (pelvis[-1] + to_gl(stage.key_figure.positions[tab._pelvis])[:2]) / 2
+    assert np.linalg.norm(np.array([centre.x(), centre.y()]) - between) < 0.05  # it caught up

@@ -321,3 +321,41 @@ def test_a_recorded_walk_lasts_as_long_as_it_was_performed_and_keeps_its_feet(ta
     assert record["duration_s"] == pytest.approx(clock.now - 1000.0 - recorder.take.steps[0][0], abs=1e-4)
     assert figures["fastest_joint_m_s"] <= 1.2 * built.action("walk").top_speed
     assert figures["slide_cm"] <= 1.0 and figures["ik_miss_mm"] <= 1.0
+
+
+def _in_view(view, points) -> np.ndarray:
+    """Normalised device coordinates (N, 2) of points (N, 3; metres, y up) through the view's camera."""
+    from PySide6.QtGui import QVector4D
+
+    from studio.ui.viewport import to_gl
+
+    w, h = view.width(), view.height()
+    matrix = view.projectionMatrix((0, 0, w, h), (0, 0, w, h)) * view.viewMatrix()
+    out = []
+    for x, y, z in to_gl(points):
+        clip = matrix.map(QVector4D(float(x), float(y), float(z), 1.0))
+        out.append((clip.x() / clip.w(), clip.y() / clip.w()))
+    return np.array(out)
+
+
+def test_the_view_frames_the_character_and_its_key_pose_both(tab, qtbot):
+    """The walk's key pose stands a stride away from the character: framing (F, a reset, the first
+    pose) puts both bodies inside the view, centred between their pelvises."""
+    run = manual_ticks(tab)
+    run(1)
+    plot = tab.selection.plot
+    walk = tab.session.controller.selection.positions[[a.name for a in tab.session.controller.actions].index("walk")]
+    qtbot.mouseClick(plot.viewport(), Qt.MouseButton.LeftButton,
+                     pos=plot.mapFromScene(plot.getPlotItem().vb.mapViewToScene(QPointF(*walk))))
+    run(3)
+    stage = tab.stage
+    assert tab.session.output.selected == "walk" and stage.key_figure.visible
+    tab.frame_character()
+    for figure in (stage.figure, stage.key_figure):
+        corners = _in_view(stage.view, figure.shape.outline(figure.positions))
+        assert np.abs(corners).max() < 1.0  # inside the view, not cut off at its edge
+    pelvises = [f.positions[tab._pelvis] for f in (stage.figure, stage.key_figure)]
+    assert np.linalg.norm(pelvises[1] - pelvises[0]) > 0.3  # the ghost stands apart
+    centre = stage.view.opts["center"]
+    from studio.ui.viewport import to_gl
+    np.testing.assert_allclose([centre.x(), centre.y()], to_gl(np.mean(pelvises, axis=0))[:2], atol=1e-6)
