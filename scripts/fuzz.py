@@ -34,6 +34,7 @@ sys.path.insert(0, str(REPO / "tests"))
 
 from fuzzing import LOADED, REFUSED  # noqa: E402
 from fuzzing import bvh as fuzz_bvh  # noqa: E402
+from fuzzing import controller as fuzz_controller  # noqa: E402
 from fuzzing import devices as fuzz_devices  # noqa: E402
 from fuzzing import files as fuzz_files  # noqa: E402
 from fuzzing import project as fuzz_project  # noqa: E402
@@ -94,35 +95,13 @@ def stream_target(kind: str):
 def controller_target(folder: Path):
     from small_project import write_small_project
     from studio.project import load_project
-    from studio.runtime.controls import Controls
 
     built = load_project(write_small_project(DATA, folder / "small")).build()
     controller, k = built.controller(), built.pose.k
-    odd = [np.nan, np.inf, -np.inf, 1e308, -1e308, 0.0, 1 / 60, 0.5, 3600.0, -1.0]
-
-    class Raw:  # controls that bypass the constructor's checks
-        def __init__(self, values, execute):
-            self.theta, self.phi, self.t, self.s, self.execute = values[:k], values[k:k + 3], values[k + 3], \
-                values[k + 4:k + 6], execute
 
     def case(rng):
-        values = np.array([rng.choice(odd) if rng.random() < 0.3 else rng.uniform(-1.5, 1.5) for _ in range(k + 6)])
-        dt = rng.choice(odd) if rng.random() < 0.3 else rng.uniform(0, 0.1)
-        execute = rng.random() < 0.05
-        if rng.random() < 0.5:
-            clean = np.clip(np.nan_to_num(values), -1, 1)
-            controls = Controls(clean[:k], clean[k:k + 3], clean[k + 3], clean[k + 4:k + 6], execute)
-        else:
-            controls = Raw(values, execute)
-
-        def run():
-            out = controller.step(controls, dt)
-            state = [controller.tau, controller.blend, controller.elapsed, controller.yaw, *controller.position]
-            assert np.isfinite(state).all() and np.isfinite(out.global_positions).all()
-            assert 0 <= out.t <= 1 and 0 <= out.blend <= 1
-            return LOADED
-
-        return (dt, values.tolist(), execute), run
+        step = fuzz_controller.mutate(rng, k)
+        return step, lambda: fuzz_controller.check(controller, k, *step)
 
     return case
 

@@ -10,22 +10,15 @@ from hypothesis import strategies as st
 from studio.runtime.controller import MAX_STEP, ActionState
 from studio.runtime.controls import Controls
 
+from fuzzing.controller import ODD, check, finite
+
 DT = 1 / 60
 JAB = np.array([-0.5, 0.0])
-ODD = [np.nan, np.inf, -np.inf, 1e308, -1e308, 1e-320, 0.0, -0.0]
 
 
 def _state(controller):
     return (controller.state, controller.tau, controller.blend, controller.yaw,
             controller.position.tolist(), None if controller.output is None else controller.output.tolist())
-
-
-def _finite(controller):
-    numbers = [controller.tau, controller.blend, controller.yaw, *controller.position, *controller.offset]
-    feet = controller.feet  # its pins are NaN where nothing is pinned, by design
-    arrays = [a for a in (controller.output, controller.snapshot, controller.source, controller.shown,
-                          feet.shift, feet.turn, feet.pelvis) if a is not None]
-    return np.isfinite(numbers).all() and all(np.isfinite(a).all() for a in arrays)
 
 
 @pytest.mark.parametrize("bad", [np.nan, -np.inf, -1.0])
@@ -53,7 +46,7 @@ def test_an_infinite_or_huge_dt_is_one_long_step_that_finishes_the_action(small_
         controller = small_built.controller()
         controller.step(push, DT)
         out = controller.step(push, dt)
-        assert out.t == 1.0 and out.state is ActionState.TRANSITION and _finite(controller)
+        assert out.t == 1.0 and out.state is ActionState.TRANSITION and finite(controller)
         idle = controller.step(push, dt)
         assert idle.state is ActionState.IDLE and np.isfinite(idle.global_positions).all()
 
@@ -72,7 +65,7 @@ def test_nan_controls_that_bypass_the_constructor_count_as_zero(small_built):
     object.__setattr__(mutated, "t", np.nan)
     object.__setattr__(mutated, "phi", np.array([np.inf, 2.0, -3.0]))
     controller.step(mutated, DT)
-    assert controller.state is ActionState.IDLE and _finite(controller)
+    assert controller.state is ActionState.IDLE and finite(controller)
 
 
 def test_coerce_keeps_valid_controls_and_clips_the_rest():
@@ -85,23 +78,13 @@ def test_coerce_keeps_valid_controls_and_clips_the_rest():
 
 
 _value = st.sampled_from(ODD) | st.floats(-2.0, 2.0) | st.floats(allow_nan=True, allow_infinity=True)
-_dt = st.sampled_from(ODD + [DT, 0.5, MAX_STEP]) | st.floats(allow_nan=True, allow_infinity=True)
+_dt = st.sampled_from(ODD) | st.floats(allow_nan=True, allow_infinity=True)
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(steps=st.lists(st.tuples(_dt, st.lists(_value, min_size=20, max_size=20), st.booleans(), st.booleans()),
                       min_size=1, max_size=25))
 def test_random_extreme_steps_keep_every_number_finite(small_built, steps):
-    controller = small_built.controller()
-    k = small_built.pose.k
+    controller, k = small_built.controller(), small_built.pose.k
     for dt, values, execute, direct in steps:
-        theta, phi, (t, s0, s1) = values[:k], values[k:k + 3], values[k + 3:k + 6]
-        if direct:  # through the constructor, where it accepts the values
-            values = np.clip(np.nan_to_num([*theta, *phi, t, s0, s1]), -1, 1)
-            controls = Controls(values[:k], values[k:k + 3], t=values[-3], s=values[-2:], execute=execute)
-        else:
-            controls = SimpleNamespace(theta=np.array(theta), phi=np.array(phi), t=t, s=np.array([s0, s1]),
-                                       execute=execute)
-        out = controller.step(controls, dt)
-        assert _finite(controller) and np.isfinite(out.global_positions).all()
-        assert 0.0 <= out.t <= 1.0 and 0.0 <= out.blend <= 1.0
+        check(controller, k, dt, values[:k + 6], execute, direct)
