@@ -2,6 +2,7 @@
 deleted, duplicated and swapped entries, nesting past any limit, integers past int()'s)."""
 from __future__ import annotations
 
+import copy
 import json
 import math
 import random
@@ -50,9 +51,15 @@ def _nodes(tree) -> list[tuple[object, object]]:
     return found
 
 
+def _hostile(rng: random.Random):
+    """A copy of one of HOSTILE: the tree's later edits must not change the list (they did: from
+    case 106 on, `fuzz.py files` cases depended on the cases before, and case 5,746 looped in `_nodes`)."""
+    return copy.deepcopy(rng.choice(HOSTILE))
+
+
 def _perturbed(rng: random.Random, value):
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        return rng.choice(HOSTILE)
+        return _hostile(rng)
     step = rng.choice([1, 2, 10, 100, 1000, 10**6, 10**12])
     return rng.choice([value + step, value - step, -value, value * step, value + 0.5, 0])
 
@@ -69,7 +76,7 @@ def mutate_tree(rng: random.Random, tree, edits: int | None = None) -> str:
         kind = rng.choice(["hostile", "hostile", "perturb", "perturb", "delete", "duplicate", "unknown key",
                            "swap", "deep", "digits"])
         if kind == "hostile":
-            node[key] = rng.choice(HOSTILE)
+            node[key] = _hostile(rng)
         elif kind == "perturb":
             node[key] = _perturbed(rng, node[key])
         elif kind == "delete":
@@ -77,7 +84,7 @@ def mutate_tree(rng: random.Random, tree, edits: int | None = None) -> str:
         elif kind == "duplicate" and isinstance(node, list):
             node.insert(key, json.loads(json.dumps(node[key])))
         elif kind == "unknown key" and isinstance(node, dict):
-            node[rng.choice(["extra", "\ud800", "", "timestamp", "type"])] = rng.choice(HOSTILE)
+            node[rng.choice(["extra", "\ud800", "", "timestamp", "type"])] = _hostile(rng)
         elif kind == "swap":
             other, other_key = rng.choice(nodes)
             node[key], other[other_key] = other[other_key], node[key]
