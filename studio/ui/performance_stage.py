@@ -8,11 +8,13 @@ import numpy as np
 from studio.model.character import Character
 from studio.runtime.timing import FrameMeter
 
-from .viewport import SkeletonView, framed_points
+from .viewport import SkeletonView, framed_points, to_gl
 
 KEY_POSE_COLOR = (0.95, 0.25, 0.2, 1.0)
 KEY_POSE_ALPHA = 0.4
 FOLLOW_S = 0.3
+APART_M = 0.3
+"""A key pose whose pelvis stands this far from the character's is framed beside it (seen side-on)."""
 
 
 class PerformanceStage:
@@ -58,10 +60,25 @@ class PerformanceStage:
 
     def frame_character(self) -> None:
         """Fill the view with the character and its key pose while shown, centred between their
-        pelvises (View ▸ Frame Character, F): the ghost is never cut off at the view's edge."""
+        pelvises (View ▸ Frame Character, F): the ghost is never cut off at the view's edge, and one
+        that stands apart (a walk's, a stride ahead) is seen beside the character, not over it."""
         if self.figure is not None and self.figure.visible:
+            azimuth = self._side_on()
+            if azimuth is not None:
+                self.view.setCameraPosition(azimuth=azimuth)
             self.view.frame_character(self.figure, self._pelvis, (self.key_figure,))
             self._camera = self._centre()
+
+    def _side_on(self) -> float | None:
+        """The camera azimuth (degrees) nearest the view's from which the key pose stands beside the
+        character; None while it is hidden or stands within APART_M of the character's pelvis."""
+        if not self.key_figure.visible:
+            return None
+        offset = to_gl(self.key_figure.positions[self._pelvis] - self.figure.positions[self._pelvis])[:2]
+        if np.linalg.norm(offset) < APART_M:
+            return None
+        along, current = np.degrees(np.arctan2(offset[1], offset[0])), self.view.opts["azimuth"]
+        return float(min((along + 90, along - 90), key=lambda a: abs((a - current + 180) % 360 - 180)))
 
     def _centre(self) -> np.ndarray:
         """Where the camera looks: between the pelvises of the character and its key pose while shown."""

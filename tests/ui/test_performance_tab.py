@@ -340,7 +340,8 @@ def _in_view(view, points) -> np.ndarray:
 
 def test_the_view_frames_the_character_and_its_key_pose_both(tab, qtbot):
     """The walk's key pose stands a stride away from the character: framing (F, a reset, the first
-    pose) puts both bodies inside the view, centred between their pelvises."""
+    pose) puts both bodies inside the view, centred between their pelvises, seen side-on (the ghost
+    beside the character, not over it)."""
     run = manual_ticks(tab)
     run(1)
     plot = tab.selection.plot
@@ -356,6 +357,9 @@ def test_the_view_frames_the_character_and_its_key_pose_both(tab, qtbot):
         assert np.abs(corners).max() < 1.0  # inside the view, not cut off at its edge
     pelvises = [f.positions[tab._pelvis] for f in (stage.figure, stage.key_figure)]
     assert np.linalg.norm(pelvises[1] - pelvises[0]) > 0.3  # the ghost stands apart
+    across = _in_view(stage.view, np.array(pelvises))[:, 0]
+    width = np.ptp(_in_view(stage.view, stage.figure.shape.outline(stage.figure.positions))[:, 0])
+    assert abs(across[1] - across[0]) > 0.8 * width  # beside: a body's width apart on the screen at least
     centre = stage.view.opts["center"]
     from studio.ui.viewport import to_gl
     np.testing.assert_allclose([centre.x(), centre.y()], to_gl(np.mean(pelvises, axis=0))[:2], atol=1e-6)
