@@ -28,6 +28,8 @@ from .legs import _unit, aim_rotation, bone_frame, reach_shift, solve_knee, swiv
 EULER = "YZX"
 SIDES = ("l", "r")
 DOWN = np.array([0.0, -1.0, 0.0])
+_GROUND = np.array([1.0, 0.0, 1.0])  # keeps x and z
+_EYE = np.eye(3)
 FORWARD = np.array([0.0, 0.0, 1.0])
 
 
@@ -143,6 +145,9 @@ class FeatureSpace:
         self.foot_angle_columns = np.r_[9:12, 15:18]
         self.rest_links = np.zeros((skeleton.num_joints, 4, 4))
         self.rest_links[:, :3, :3], self.rest_links[:, :3, 3], self.rest_links[:, 3, 3] = self.rest_local, offsets, 1.0
+        self.offsets = offsets  # (J, 3) metres
+        self.rest_joints = self.rest_local[self.joints]
+        self.rest_knees, self.knee_offsets, self.ankle_offsets = self.rest_local[self.knees], offsets[self.knees], offsets[self.ankles]
         self.leg_children = np.concatenate([self.hips, self.knees, self.ankles])
         self.leg_parents = np.concatenate([self.hip_parents, self.hips, self.knees])
 
@@ -225,14 +230,13 @@ class FeatureSpace:
         link [local rotation | bone offset], one matrix product per level of the hierarchy."""
         single = f.ndim == 1
         f = np.atleast_2d(f)
-        n, parents = f.shape[0], self.character.skeleton.parents
-        offsets = self.character.rest_translations
+        n, parents, offsets = f.shape[0], self.character.skeleton.parents, self.offsets
         rotations = _from_euler(f[:, self.angle_columns].reshape(n, -1, 3))
         deltas = rotations[:, :3]
         links = np.empty((n,) + self.rest_links.shape)
         links[:] = self.rest_links
         local = links[..., :3, :3]
-        local[:, self.joints] = self.rest_local[self.joints] @ rotations[:, 3:]
+        local[:, self.joints] = self.rest_joints @ rotations[:, 3:]
         transforms = links.copy()  # every joint's rows are set below; the last, [0 0 0 1], is the links'
         positions, world = transforms[..., :3, 3], transforms[..., :3, :3]
 
@@ -240,10 +244,10 @@ class FeatureSpace:
             heading = yaw_matrix(self.heading(deltas[:, 0]))
             for j in self.ancestors:
                 p = parents[j]
-                base = f[:, 0:3] * [1.0, 0.0, 1.0] if p < 0 else positions[:, p]
+                base = f[:, 0:3] * _GROUND if p < 0 else positions[:, p]
                 positions[:, j] = base + heading @ offsets[j]
                 world[:, j] = heading
-                local[:, j] = heading if p < 0 else np.eye(3)
+                local[:, j] = heading if p < 0 else _EYE
         pelvis_rot = deltas[:, 0] @ self.ref_pelvis
         positions[:, self.pelvis] = f[:, 0:3]
         world[:, self.pelvis] = pelvis_rot
@@ -275,7 +279,6 @@ class FeatureSpace:
         """Both legs by one batched two-bone IK: hips from their parents, knees by the swivel,
         ankles at the (clamped) foot targets with the feet's orientations."""
         n = f.shape[0]
-        offsets = self.character.rest_translations
         hips, knees, ankles = self.hips, self.knees, self.ankles
         positions, world = transforms[..., :3, 3], transforms[..., :3, :3]
         transforms[:, hips] = transforms[:, self.hip_parents] @ links[:, hips]  # the hips, their thighs at rest
@@ -286,12 +289,12 @@ class FeatureSpace:
         knee, ankle, bend = solve_knee(hip, targets, f[:, 18:20], self.lengths[:, 0], self.lengths[:, 1], down, forward)
         aimed, defined = aim_rotation(self.leg_frames, np.stack([knee - hip, ankle - knee]), bend)
         thigh_rot = np.where(defined[0][..., None, None], aimed[0], rest_thigh)
-        shin_rot = np.where(defined[1][..., None, None], aimed[1], thigh_rot @ self.rest_local[knees])
+        shin_rot = np.where(defined[1][..., None, None], aimed[1], thigh_rot @ self.rest_knees)
         world[:, hips], world[:, knees] = thigh_rot, shin_rot
         world[:, ankles] = deltas[:, 1:3] @ self.ref_ankles
-        knee = hip + np.einsum("nkab,kb->nka", thigh_rot, offsets[knees])
+        knee = hip + np.einsum("nkab,kb->nka", thigh_rot, self.knee_offsets)
         positions[:, knees] = knee
-        positions[:, ankles] = knee + np.einsum("nkab,kb->nka", shin_rot, offsets[ankles])
+        positions[:, ankles] = knee + np.einsum("nkab,kb->nka", shin_rot, self.ankle_offsets)
         links[:, self.leg_children, :3, :3] = np.swapaxes(world[:, self.leg_parents], -1, -2) @ world[:, self.leg_children]
 
     # ------------------------------------------------------------------ feet and reach
@@ -318,7 +321,7 @@ class FeatureSpace:
 
     def hip_positions(self, f: np.ndarray) -> np.ndarray:
         """(N, 2, 3) the hip joints of feature vectors (N, D): the pelvis and the bones to each hip."""
-        offsets = self.character.rest_translations
+        offsets = self.offsets
         pelvis_rotation = _from_euler(f[:, 3:6]) @ self.ref_pelvis
         hips = np.empty((f.shape[0], 2, 3))
         for i, chain in enumerate(self.hip_chains):
