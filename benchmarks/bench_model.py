@@ -13,7 +13,8 @@
   1,000. Its peers, in the same run: fairmotion's FK of one pose (the step's median in those
   units), and with --peer-tree DIR the same step of another studio checkout (e.g. `git archive
   e719ff5 | tar -x -C DIR`, the step before issue 15's restructuring), timed in a subprocess on
-  the same project and recording, as a ratio.
+  the same project and recording, in PEER_ROUNDS pieces taken in turn with studio's, as a ratio.
+  Both run the take once untimed first (the models' caches warm, as in a performance).
 synthesize runs --rounds times over the same θ and the fastest round is reported (the first one
 warms up caches and the CPU clock). Exits 1 when a target fails. Not part of the test suite.
 """
@@ -40,11 +41,13 @@ TARGETS = {"synth_median": 0.5, "synth_p99": 1.0, "step_median": 0.3, "step_p99"
 
 
 def _timed(calls) -> np.ndarray:
+    """(n, 2) ms each call took: wall clock, and this thread's CPU time (on a shared machine the
+    wall clock also counts the waits while other processes run)."""
     times = []
     for call in calls:
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.thread_time()
         call()
-        times.append(time.perf_counter() - start)
+        times.append((time.perf_counter() - start, time.thread_time() - cpu))
     return np.array(times) * 1000.0
 
 
@@ -54,11 +57,11 @@ def _fairmotion_fk(calls: int):
     except ImportError:
         return None
     pose = fairmotion_bvh.load(str(DATA / "bandai/pose/dataset-1_bow_normal_001.bvh")).poses[0]
-    return _timed([lambda: pose.to_matrix(local=False)] * calls)
+    return _timed([lambda: pose.to_matrix(local=False)] * calls)[:, 0]
 
 
-def _step_times(built, steps: int) -> np.ndarray:
-    """ms per full step over `steps` device samples of the looped three-claps recording."""
+def _stepper(built):
+    """step(i): device sample i of the looped three-claps recording -> pose, on one controller."""
     frames, _ = read_recording(DATA / "hands/leapjs-playback/three-claps.json")
     span = frames[-1].timestamp - frames[0].timestamp + 0.01
     controller = built.controller()
@@ -70,15 +73,30 @@ def _step_times(built, steps: int) -> np.ndarray:
         driver.feed(sample)
         controller.step(driver.controls(), 1 / 110)
 
-    return _timed([lambda i=i: step(i) for i in range(steps)])
+    return step
 
 
-def _peer_steps(tree: Path, project: Path, steps: int) -> np.ndarray:
-    """The same step timed with the studio of another checkout, in a subprocess."""
+def _step_times(built, first: int, steps: int) -> np.ndarray:
+    """ms per step of samples first.. first + steps on a new controller, after one untimed pass
+    over them (the models' caches warm, as in a running performance)."""
+    warm = _stepper(built)
+    for i in range(first, first + steps):
+        warm(i)
+    step = _stepper(built)
+    return _timed([lambda i=i: step(i) for i in range(first, first + steps)])
+
+
+def _peer_steps(tree: Path, project: Path, first: int, steps: int) -> np.ndarray:
+    """The same steps timed with the studio of another checkout, in a subprocess."""
     env = dict(os.environ, BENCH_MODEL_TREE=str(tree.resolve()))
-    out = subprocess.run([sys.executable, __file__, "--project", str(project), "--steps", str(steps), "--steps-only"],
-                         env=env, check=True, capture_output=True, text=True).stdout
+    command = [sys.executable, __file__, "--project", str(project), "--steps", str(steps), "--first", str(first), "--steps-only"]
+    out = subprocess.run(command, env=env, check=True, capture_output=True, text=True).stdout
     return np.array(json.loads(out.splitlines()[-1]))
+
+
+PEER_ROUNDS = 5
+"""With --peer-tree the take is timed in this many pieces, each after the peer's same piece, so
+that both see the same load on a shared machine."""
 
 
 def main() -> int:
@@ -89,22 +107,34 @@ def main() -> int:
     parser.add_argument("--rounds", type=int, default=3, help="synthesize rounds; the fastest is kept")
     parser.add_argument("--peer-tree", type=Path, help="another studio checkout whose step is timed too")
     parser.add_argument("--steps-only", action="store_true", help=argparse.SUPPRESS)  # a --peer-tree subprocess
+    parser.add_argument("--first", type=int, default=0, help=argparse.SUPPRESS)
     args = parser.parse_args()
     built = load_project(args.project).build()
     if args.steps_only:
-        print(json.dumps(_step_times(built, args.steps).tolist()))
+        print(json.dumps(_step_times(built, args.first, args.steps).tolist()))
         return 0
     rng = np.random.default_rng(0)
     thetas = rng.uniform(-1, 1, (args.calls, built.pose.k))
-    rounds = [_timed([lambda th=th: built.pose.synthesize(th) for th in thetas]) for _ in range(args.rounds)]
+    rounds = [_timed([lambda th=th: built.pose.synthesize(th) for th in thetas])[:, 0] for _ in range(args.rounds)]
     synth = min(rounds, key=np.median)  # the first round also warms caches up
     peer = _fairmotion_fk(args.calls)
 
-    peer_steps = _peer_steps(args.peer_tree, args.project, args.steps) if args.peer_tree else None
-    steps = _step_times(built, args.steps)
+    warm = _stepper(built)  # one untimed pass over the take, then the take timed on a new controller
+    for i in range(args.steps):
+        warm(i)
+    step = _stepper(built)
+    bounds = np.linspace(0, args.steps, (PEER_ROUNDS if args.peer_tree else 1) + 1).astype(int)
+    steps, peer_steps = [], []
+    for first, end in zip(bounds[:-1], bounds[1:]):
+        if args.peer_tree:
+            peer_steps.append(_peer_steps(args.peer_tree, args.project, first, end - first))
+        steps.append(_timed([lambda i=i: step(i) for i in range(first, end)]))
+    steps, cpu = np.concatenate(steps).T
+    peer_steps, peer_cpu = np.concatenate(peer_steps).T if peer_steps else (None, None)
 
-    def row(name, ms):
-        print(f"{name:<34} median {np.median(ms):7.3f} ms   p99 {np.percentile(ms, 99):7.3f} ms")
+    def row(name, ms, cpu=None):
+        print(f"{name:<34} median {np.median(ms):7.3f} ms   p99 {np.percentile(ms, 99):7.3f} ms" +
+              (f"   (CPU time median {np.median(cpu):.3f}, p99 {np.percentile(cpu, 99):.3f})" if cpu is not None else ""))
 
     print(f"project {args.project} ({built.character.skeleton.num_joints} joints, {built.features.size} features)")
     row(f"studio synthesize (x{args.calls}, best of {args.rounds})", synth)
@@ -114,13 +144,14 @@ def main() -> int:
               "(studio also does Eq. 2-3 and the leg IK)")
     else:
         print("  fairmotion not installed (pip install --no-deps fairmotion): no peer row")
-    row(f"studio full step (x{args.steps})", steps)
+    row(f"studio full step (x{args.steps})", steps, cpu)
     if peer is not None:
         print(f"  studio full step / fairmotion FK of one pose: {np.median(steps) / np.median(peer):.2f}x")
     if peer_steps is not None:
-        row(f"peer {args.peer_tree.name} full step", peer_steps)
+        row(f"peer {args.peer_tree.name} full step", peer_steps, peer_cpu)
         print(f"  studio full step / peer's: median {np.median(steps) / np.median(peer_steps):.2f}x, "
-              f"p99 {np.percentile(steps, 99) / np.percentile(peer_steps, 99):.2f}x")
+              f"p99 {np.percentile(steps, 99) / np.percentile(peer_steps, 99):.2f}x; CPU time median "
+              f"{np.median(cpu) / np.median(peer_cpu):.2f}x, p99 {np.percentile(cpu, 99) / np.percentile(peer_cpu, 99):.2f}x")
     first, last = np.median(steps[:1000]), np.median(steps[-1000:])
     print(f"  step budget of a 120 Hz device frame: 8.33 ms, studio uses {np.median(steps) / 8.333:.1%}")
     print(f"  flat in take length: last 1000 / first 1000 steps = {last / first:.2f}x")
