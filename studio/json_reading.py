@@ -60,6 +60,15 @@ def loads(text: str) -> Any:
         raise ValueError(f"not readable: nested deeper than {MAX_DEPTH} lists and objects{where}") from None
 
 
+def shown(value) -> str:
+    """A value read from a file, as the file has it, cut to 60 characters (for error messages)."""
+    try:
+        text = json.dumps(value)
+    except (TypeError, ValueError):  # a LongInteger, or a nesting json.dumps cannot write
+        text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
 def _line_too_deep(text: str) -> int:
     """The line where brackets outside strings first nest deeper than MAX_DEPTH."""
     depth = 0

@@ -2,6 +2,7 @@
 raise their reader's error naming the file and line (a Leap .jsonl counts a bad line), never
 RecursionError, UnicodeDecodeError, OverflowError or a TypeError from inside."""
 import json
+import math
 
 import pytest
 
@@ -42,12 +43,33 @@ def test_a_controls_line_with_phi_not_a_list_is_named(tmp_path):
         read_controls_jsonl(path)
 
 
-def test_a_hand_stream_frame_at_an_infinite_time_is_named(tmp_path):
-    """Found by scripts/fuzz.py: it was read, and the replay then refused it without a file or line."""
+HAND = {"palm": [1, 2, 3], "confidence": 0.5, "bends": [0, 0.1, 0.2, 0.3, 0.4]}
+JOINTS = [[[0, 0, 0]] * 4] * 4 + [[[0, 0, 0]] * 3 + [[0, "x", 0]]]
+
+
+@pytest.mark.parametrize("frame, message", [
+    # found by scripts/fuzz.py: it was read, and the replay then refused it without a file or line
+    ({"t": math.inf}, "t: expected a finite number of seconds, got Infinity"),
+    ({"left": None}, 'expected an object with t, left and right, got {"left": null}'),  # said only "'t'"
+    ({"t": "1"}, 't: expected a finite number of seconds, got "1"'),  # was read as 1.0
+    ({"t": 1, "right": {**HAND, "bends": [0, 1, 2, 3]}}, "right.bends: expected 5 numbers, got a list of 4"),
+    # numpy's "setting an array element with a sequence. The requested array has an inhomogeneous shape ..."
+    ({"t": 1, "left": {"palm": [1, 2, 3], "joints": JOINTS}}, 'left.joints[4][3][1]: expected a number, got "x"'),
+    ({"t": 1, "left": {"palm": [1, 2, 3], "joints": [[[0, 0, 0]] * 3] * 5}},
+     "left.joints[0]: expected 4 joints of 3 numbers, got a list of 3"),
+    ({"t": 1, "left": {**HAND, "palm": [1, 2, 10**400]}}, "left.palm[2]: expected a number, got a 401-digit integer"),
+    ({"t": 1, "right": {**HAND, "confidence": [1]}}, "right.confidence: expected a number, got [1]"),  # float() of a list
+    ({"t": 1, "left": {"palm": [1, 2, 3]}},
+     'left: expected the keys palm, confidence (optional) and joints or bends, got ["palm"]'),
+    ({"t": 1, "right": [1, 2]},
+     "right: expected null or an object with palm, confidence and joints or bends, got [1, 2]"),
+])
+def test_a_bad_hand_stream_frame_names_its_field(tmp_path, frame, message):
     path = tmp_path / "h.jsonl"
-    path.write_text(json.dumps(HEADER) + '\n{"t": Infinity, "left": null, "right": null}\n')
-    with pytest.raises(HandStreamError, match=rf"^{path}:2: t must be a finite number, found inf$"):
+    path.write_text(json.dumps(HEADER) + "\n" + json.dumps(frame) + "\n")
+    with pytest.raises(HandStreamError) as caught:
         read_hand_stream(path)
+    assert str(caught.value) == f"{path}:2: {message}"
 
 
 def test_leap_recordings(tmp_path):

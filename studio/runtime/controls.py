@@ -112,21 +112,12 @@ def _control(value) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool) and -1.0 <= value <= 1.0
 
 
-def _shown(value) -> str:
-    """A field's value as the file has it, cut to 60 characters."""
-    try:
-        text = json.dumps(value)
-    except (TypeError, ValueError):
-        text = repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
-
-
 def _field_error(row: dict, k: int, n_phi: int) -> str:
     """The first field of a controls line that is not what it must be, as "name: expected ..., got
     ..."; empty when every field is."""
     sizes = {"theta": (k, "the pose model's components"), "phi": (n_phi, "the action models' components")}
     for name, value in row.items():
-        got = _shown(value)
+        got = json_reading.shown(value)
         if name in sizes:
             size, whose = sizes[name]
             ok = isinstance(value, list) and len(value) <= size and all(map(_control, value))

@@ -53,14 +53,40 @@ def _hand_to_dict(hand: HandState | None) -> dict | None:
     return data
 
 
-def _hand_from_dict(data) -> HandState | None:
+_HAND_FIELDS = {  # a hand's keys: the shape of their nested lists, and what each level holds
+    "palm": ((3,), ["numbers"]), "confidence": ((), []), "joints": ((5, 4, 3), ["fingers", "joints", "numbers"]),
+    "bends": ((5,), ["numbers"])}
+
+
+def _misfit(value, shape: tuple[int, ...], words: list[str], where: str) -> str:
+    """Empty when `value` is JSON numbers nested as lists of `shape` ((): one number; true and false
+    are none); else "where: expected ..., got ..." for its first part that is not."""
+    if not shape:
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            return ""
+        return f"{where}: expected a number, got {json_reading.shown(value)}"
+    if not isinstance(value, list) or len(value) != shape[0]:
+        expected = " of ".join(f"{n} {word}" for n, word in zip(shape, words))
+        got = f"a list of {len(value)}" if isinstance(value, list) else json_reading.shown(value)
+        return f"{where}: expected {expected}, got {got}"
+    return next(filter(None, (_misfit(v, shape[1:], words[1:], f"{where}[{i}]") for i, v in enumerate(value))), "")
+
+
+def _hand_from_dict(data, side: str) -> HandState | None:
+    """A hand of a stream line (null: none); ValueError naming the field and what it must be."""
     if data is None:
         return None
-    if not isinstance(data, dict) or set(data) - {"palm", "confidence", "joints", "bends"}:
-        raise ValueError("a hand must be an object with palm, confidence, joints or bends")
-    return HandState(
-        data["palm"], data.get("confidence", 1.0), data.get("joints"), data.get("bends")
-    )
+    if not isinstance(data, dict):
+        raise ValueError(f"{side}: expected null or an object with palm, confidence and joints or bends, "
+                         f"got {json_reading.shown(data)}")
+    if set(data) - set(_HAND_FIELDS) or "palm" not in data or ("joints" in data) == ("bends" in data):
+        raise ValueError(f"{side}: expected the keys palm, confidence (optional) and joints or bends, "
+                         f"got {json_reading.shown(sorted(data))}")
+    for name, value in data.items():
+        misfit = _misfit(value, *_HAND_FIELDS[name], f"{side}.{name}")
+        if misfit:
+            raise ValueError(misfit)
+    return HandState(data["palm"], data.get("confidence", 1.0), data.get("joints"), data.get("bends"))
 
 
 def write_hand_stream(path: str | Path, frames: Iterable[HandFrame]) -> int:
@@ -97,12 +123,12 @@ def read_hand_stream(path: str | Path) -> list[HandFrame]:
                 continue
             try:
                 data = json_reading.loads(line.decode("utf-8"))  # UnicodeDecodeError: a ValueError
-                if not isinstance(data, dict) or set(data) - {"t", *SIDES}:
-                    raise ValueError("a frame must be an object with t, left, right")
-                frame = HandFrame(float(data["t"]), *(_hand_from_dict(data.get(s)) for s in SIDES))
-                if not math.isfinite(frame.timestamp):
-                    raise ValueError(f"t must be a finite number, found {data['t']!r}")
-            except (ValueError, TypeError, KeyError) as error:
+                if not isinstance(data, dict) or set(data) - {"t", *SIDES} or "t" not in data:
+                    raise ValueError(f"expected an object with t, left and right, got {json_reading.shown(data)}")
+                if _misfit(data["t"], (), [], "t") or not math.isfinite(data["t"]):
+                    raise ValueError(f"t: expected a finite number of seconds, got {json_reading.shown(data['t'])}")
+                frame = HandFrame(float(data["t"]), *(_hand_from_dict(data.get(s), s) for s in SIDES))
+            except ValueError as error:
                 raise HandStreamError(f"{path}:{number}: {error}") from None
             if frames and frame.timestamp < frames[-1].timestamp:
                 raise HandStreamError(f"{path}:{number}: t goes back in time")
