@@ -1,8 +1,10 @@
 """A project on the CMU skeleton from real capture the demo does not use: a walk model (one gait cycle
 of each of the three Xia walks) and a jump model (the first three hops of CMU 01_01 and the hop of
 CMU 131_03, a 3dsMax-named skeleton mapped onto the character by its roles), with ten standing
-poses. The marks are those `studio propose` gives (split, accepted) on these files. 01_01 and 131_03
-stand about 6.5 cm higher above their floor than the Xia retargets (model.contacts.ground_height)."""
+poses. The marks are those `studio propose` gives (split, accepted) on these files; 131_03's hop as
+it was proposed before the proposer took that take for a reach (apex 812, as in shared/data's
+README). 01_01 and 131_03 stand about 6.5 cm higher above their floor than the Xia retargets
+(model.contacts.ground_height)."""
 from __future__ import annotations
 
 import os
@@ -12,8 +14,8 @@ from studio.project import ActionModelSpec, MotionClip, Project, save_project
 
 WALKS = [("walk/xia_neutral_01_000.bvh", (119, 276), 236, -96.3), ("walk/xia_sexy_01_000.bvh", (0, 258), 73, 82.6),
          ("walk/xia_strutting_01_000.bvh", (38, 180), 144, -95.6)]
-HOPS = [("jump/01_01.bvh", (26, 420), 249, -6.8), ("jump/01_01.bvh", (420, 589), 445, -1.4),
-        ("jump/01_01.bvh", (589, 777), 616, -2.0), ("../other-skeletons/cmu-3dsmax_131_03.bvh", (752, 934), 812, -27.4)]
+HOPS = [("jump/01_01.bvh", (158, 307), 249, -3.2), ("jump/01_01.bvh", (358, 526), 445, -0.1),
+        ("jump/01_01.bvh", (526, 681), 616, -1.7), ("../other-skeletons/cmu-3dsmax_131_03.bvh", (752, 934), 812, -27.4)]
 POSES = [("punch/xia_depressed_18_000.bvh", 103), ("punch/xia_depressed_18_000.bvh", 2), ("jump/01_01.bvh", 136),
          ("jump/01_01.bvh", 1422), ("jump/01_01.bvh", 1664), ("jump/01_01.bvh", 1943), ("jump/01_01.bvh", 2118),
          ("../other-skeletons/cmu-3dsmax_131_03.bvh", 800), ("jump/xia_neutral_16_000.bvh", 3),

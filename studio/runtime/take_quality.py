@@ -1,6 +1,6 @@
 """What an animator checks in a take, measured on the exported motion as Blender reads it: its
-duration against the performance's, the fastest joint, how far a planted foot slides, and how
-far the leg IK falls short of its targets.
+duration against the performance's, the fastest joint, how far a planted foot slides, how often
+a planted foot lets go, and how far the leg IK falls short of its targets.
 
 Every figure is a plain number so that `studio perform --report`, the tests and
 benchmarks/bench_takes.py print and judge the same ones.
@@ -34,6 +34,13 @@ def slide(points: np.ndarray, planted: np.ndarray) -> float:
     return max((float(np.linalg.norm(points[a:b] - points[a], axis=-1).max()) for a, b in runs), default=0.0)
 
 
+def lifts(planted: np.ndarray) -> int:
+    """How often a foot lets go: steps where a foot that had its heel or toe planted has neither
+    (planted: (F, 4) heels and toes, model.contacts.CONTACT_POINTS)."""
+    feet = np.asarray(planted, dtype=bool).reshape(len(planted), 2, 2).any(axis=2)
+    return int((feet[:-1] & ~feet[1:]).sum())
+
+
 def frame_contacts(take: Take, frames: int, fps: float) -> np.ndarray:
     """(frames, 4) the take's contacts at each frame of its motion at `fps`: a point is planted
     at a frame's time when it is in the steps on both sides of that time (the frame is
@@ -61,7 +68,8 @@ def measure(take: Take, motion: Motion, character: Character, features: FeatureS
             base_foot: str | None = None) -> dict:
     """The figures of a take and its exported motion (read back from its file, at 1 / frame_time):
     duration_error_frames, fastest_joint_m_s, slide_cm (per planted run of the heels and toes of
-    `base_foot` "left" / "right", both feet when None) and ik_miss_mm."""
+    `base_foot` "left" / "right", both feet when None), pin_releases (`lifts` of the steps' planted
+    feet) and ik_miss_mm."""
     fps = 1.0 / motion.frame_time
     positions = motion.global_positions() * character.metres_per_unit
     contacts = frame_contacts(take, motion.num_frames, fps)
@@ -75,5 +83,6 @@ def measure(take: Take, motion: Motion, character: Character, features: FeatureS
         "fastest_joint_m_s": float(speeds.max()) if speeds.size else 0.0,
         "fastest_joint": character.skeleton.names[int(np.argmax(speeds.max(axis=0)))] if speeds.size else None,
         "slide_cm": 100.0 * max(slides, default=0.0),
+        "pin_releases": lifts(np.array([out.contacts for _, _, out in take.steps]).reshape(-1, 4)),
         "ik_miss_mm": ik_miss_mm(take, features),
     }
