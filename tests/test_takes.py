@@ -115,3 +115,25 @@ def test_the_ground_node_follows_the_body_through_a_walk_and_never_jumps(demo):
     np.testing.assert_allclose(root[:, 1], 0.0, atol=1e-12)  # on the ground
     step = np.linalg.norm(np.diff(root, axis=0), axis=-1).max() * 60
     assert step < 1.2 * _examples_fastest(project, built, "walk")  # m/s: the 1.39 m jump at the end is gone
+
+
+@pytest.mark.parametrize("which", ["demo", "cmu"])
+def test_pose_control_over_its_whole_range_keeps_the_feet_planted(which, request, tmp_path):
+    """θ swept over [-1, 1] on all components at once (the corners extrapolate beyond every
+    example): the examples all stand on both feet, so the feet stay where they stand and the
+    pelvis gives way. Before, the components lifted the feet more than 3 cm (no longer planted)
+    or carried the pelvis out of the legs' reach (let go, never planted again): on the demo no
+    foot was planted in 66 % of the steps and the stance toe moved 87 cm/s."""
+    project, built = request.getfixturevalue(which)
+    controller, take, clock = built.controller(), Take(), 0.0
+    rates = np.array([0.3, 0.5, 0.2, 0.4, 0.6, 0.1])[: built.pose.k]
+    for i in range(360):
+        dt = 0.0 if i == 0 else 1 / 60
+        clock += dt
+        controls = Controls(np.sin(2 * np.pi * clock * rates), np.zeros(3), 0.0, np.zeros(2))
+        take.record(dt, controls, controller.step(controls, dt))
+    bvh.save(take.to_motion(built.character, 30), tmp_path / "take.bvh")
+    figures = measure(take, bvh.load(tmp_path / "take.bvh"), built.character, built.features)
+    feet = np.array([out.contacts for _, _, out in take.steps]).reshape(-1, 2, 2).any(axis=2)
+    assert feet.mean() > 0.95 and figures["pin_releases"] <= (0 if which == "demo" else 1), figures
+    assert figures["slide_cm"] <= 1.0 and figures["ik_miss_mm"] <= 1.0, figures

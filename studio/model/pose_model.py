@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .assignment import POSE_AXES, POSE_FINGERS, Assignment, assign, com_shifts, largest_joint_shifts
+from .contacts import planted
 from .continuity import Anchor, continue_from
 from .features import FeatureSpace, Pose
 from .mass import centre_of_mass
@@ -16,13 +17,15 @@ from .pca import PCA, fit_pca
 @dataclass(frozen=True, eq=False)
 class PoseModel:
     """θ (k,) in [-1, 1] -> pose. `shifts` (k, 3) is each component's ΔC (Eq. 4) in metres;
-    `continuity` (k,) each component's |cos| with the previous build's (continuity.py; None:
-    built without one); `carried`: it differs from a build without that anchor."""
+    `contact_fit` (k + 1, 4) the examples' contacts as an affine function of the weights
+    (`contacts`); `continuity` (k,) each component's |cos| with the previous build's
+    (continuity.py; None: built without one); `carried`: it differs from a build without that anchor."""
 
     features: FeatureSpace
     pca: PCA
     shifts: np.ndarray
     assignment: Assignment
+    contact_fit: np.ndarray
     continuity: np.ndarray | None = None
     carried: bool = False
 
@@ -33,6 +36,14 @@ class PoseModel:
     def feature(self, theta: np.ndarray) -> np.ndarray:
         """Eq. 3 then Eq. 2: (..., k) θ -> (..., D) feature vector."""
         return self.pca.synthesize(self.pca.weights(theta))
+
+    def contacts(self, theta: np.ndarray) -> np.ndarray:
+        """(4,) how planted the heels and toes are (model.contacts.CONTACT_POINTS) at θ (k,): the
+        examples' contacts c_i (on the floor: 1, else 0) blended as Eq. 2 blends their poses, the
+        least-squares affine map of the weights c ≈ [w, 1]·F, within [0, 1]. Poses that all stand on
+        both feet keep both planted at every θ, also where the components together lift a foot off
+        the floor (the examples never do)."""
+        return np.clip(np.append(self.pca.weights(theta), 1.0) @ self.contact_fit, 0.0, 1.0)
 
     def synthesize(self, theta: np.ndarray, position=(0.0, 0.0, 0.0), yaw: float = 0.0) -> Pose:
         """The pose for θ (k,), placed at `position` (metres) facing `yaw` (radians)."""
@@ -58,4 +69,7 @@ def build_pose_model(
     shifts = com_shifts(pca, com_of_features(features))
     assignment = assign(shifts, POSE_AXES, POSE_FINGERS, overrides, kept.kept)
     fresh = assign(shifts * kept.flips[:, None], POSE_AXES, POSE_FINGERS, overrides)
-    return PoseModel(features, pca, shifts, assignment, kept.cos, kept.differs(assignment, fresh))
+    contacts = planted(features.contact_points(examples), features.floor).astype(float)
+    weights = np.column_stack([pca.project(examples), np.ones(len(examples))])
+    contact_fit = np.linalg.lstsq(weights, contacts, rcond=None)[0]
+    return PoseModel(features, pca, shifts, assignment, contact_fit, kept.cos, kept.differs(assignment, fresh))

@@ -23,7 +23,6 @@ import numpy as np
 
 from studio.model.action_model import ActionModel
 from studio.model.character import yaw_matrix
-from studio.model.contacts import planted
 from studio.model.features import Pose
 from studio.model.pose_model import PoseModel
 from studio.model.selection import Selector, SelectionSpace
@@ -143,9 +142,9 @@ class Controller:
     def step(self, controls: Controls, dt: float) -> CharacterPose:
         controls, dt = Controls.coerce(controls), _seconds(dt)
         selected = self.selector.update(controls.s, self.executing) if self.actions else None
-        base = self.pose_model.feature(_fit(controls.theta, self.pose_model.k))
+        theta = _fit(controls.theta, self.pose_model.k)
+        base, base_contacts = self.pose_model.feature(theta), self.pose_model.contacts(theta)
         features = self.pose_model.features
-        base_contacts = planted(features.contact_points(base[None])[0], features.floor).astype(float)
         trigger = selected is not None and ((controls.t > 0 and self.armed) or controls.execute)
         self.armed = controls.t <= 0
         if trigger and self.state in (ActionState.IDLE, ActionState.TRANSITION):
@@ -161,7 +160,8 @@ class Controller:
         else:
             f, contacts = base, base_contacts
         self.output, self.output_contacts = f, contacts
-        shown = self.feet.apply(f, contacts, self.position, self.yaw, dt, self.speed_limit)
+        shown = self.feet.apply(f, contacts, self.position, self.yaw, dt, self.speed_limit,
+                                may_step=self.state is not ActionState.IDLE)
         pose = features.decode(shown, self.position, self.yaw)
         return CharacterPose(pose, shown, self.state, self.action.name if self.action else None,
                              None if selected is None else self.actions[selected].name, self.tau, self.blend,

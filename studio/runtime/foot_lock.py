@@ -16,7 +16,11 @@ contacts unevenly) does not lift a foot for a step and set it down elsewhere; th
   beside the blend's own motion of the foot: a released foot glides back into the blend instead
   of jumping;
 - a pinned foot the leg cannot reach is reached by moving the pelvis (legs.reach_shift), and one
-  out of reach by more than MAX_STRETCH_M lets go (the body has moved on: it must step).
+  out of reach by more than MAX_STRETCH_M lets go (the body has moved on: it must step), except
+  in pose control, whose examples all stand where they are (the pelvis then gives way); it is
+  planted again once the examples lift it and set it down, or once it has glided back onto the
+  blend's foot (its correction all taken up), there, so that pose control, whose examples never lift
+  a foot, does not leave the feet gliding with the blend for good.
 Pins and corrections are held in world coordinates, so a change of the character's coordinates
 at the end of an action that moves the body does not move a planted foot. Both feet are solved
 together in small fixed-size arrays.
@@ -81,7 +85,7 @@ class FootLock:
         self.touching = np.zeros(4, dtype=bool)  # the blend's contacts, with hysteresis
         self.low = np.zeros(4)  # seconds each contact has been below LIFT_BELOW
         self.air = np.full(4, np.inf)  # seconds since each point lifted
-        self.stepping = np.zeros(2, dtype=bool)  # let go while touching (out of reach) until lifted
+        self.stepping = np.zeros(2, dtype=bool)  # let go while touching (out of reach) until lifted or back on the blend
         self.planted = np.zeros(4, dtype=bool)  # touching and not stepping: pinned
         self.pelvis = np.zeros(3)  # world shift of the pelvis that lets the legs reach
         self.last_ankle: np.ndarray | None = None  # the blend's ankles at the last step (world)
@@ -108,15 +112,17 @@ class FootLock:
         return self.correction[1]
 
     def apply(self, f: np.ndarray, contacts: np.ndarray, position: np.ndarray, yaw: float, dt: float,
-              speed_limit: float) -> np.ndarray:
+              speed_limit: float, may_step: bool = True) -> np.ndarray:
         """f (D,) in the character's frame at `position` / `yaw`; contacts (4,) in [0, 1] heel, toe
-        per foot; speed_limit (m/s) no released foot exceeds while it takes up its correction.
+        per foot; speed_limit (m/s) no released foot exceeds while it takes up its correction;
+        may_step: a foot out of reach may let go (False: pose control, the pelvis gives way).
         Returns f with the feet pinned and the pelvis shifted (its other entries as they are)."""
         dt = max(dt, 0.0)
         self.low = np.where(contacts < LIFT_BELOW, self.low + dt, 0.0)
         self.air = np.where(self.touching, 0.0, self.air + dt)
         self.touching = np.where(self.touching, self.low < LIFT_S, (contacts >= PLANT_AT) & (self.air >= LIFT_S))
-        self.stepping &= self.touching[0::2] | self.touching[1::2]
+        stepped = ~self.correction.any(axis=(0, 2))  # back on the blend: its correction all taken up
+        self.stepping &= (self.touching[0::2] | self.touching[1::2]) & ~stepped
         self.planted = self.touching & ~self.stepping[_FOOT]
         heading = yaw_matrix(yaw)
         ankles, rotations = self.features.feet(f[None])
@@ -137,7 +143,8 @@ class FootLock:
             toe = out_ankle + (out_rotation @ self.toe[:, :, None])[..., 0]
             self.pins[new] = np.concatenate([out_ankle, toe], axis=1).reshape(4, 3)[new]
         hips = self.features.hip_positions(f[None])[0] @ heading.T + position
-        out_ankle, out_rotation = self._let_go(hips, ankle, rotation, out_ankle, out_rotation)
+        if may_step:
+            out_ankle, out_rotation = self._let_go(hips, ankle, rotation, out_ankle, out_rotation)
         pinned = self.pinned
         relaxed = self.pelvis * _toward_zero(_norm(self.pelvis), PELVIS_EASE * speed_limit * dt)  # eases back, then what is needed
         targets = np.where(pinned[:, None], out_ankle, ankle)
