@@ -363,3 +363,44 @@ def test_the_view_frames_the_character_and_its_key_pose_both(tab, qtbot):
     centre = stage.view.opts["center"]
     from studio.ui.viewport import to_gl
     np.testing.assert_allclose([centre.x(), centre.y()], to_gl(np.mean(pelvises, axis=0))[:2], atol=1e-6)
+
+
+def test_a_jump_recorded_on_the_cmu_skeleton_is_timed_continuous_and_planted(qtbot, data_dir, tmp_path):
+    """The Performance tab on capture the demo does not use (tests/cmu_project.py): a jump recorded
+    at display-like ticks lasts as long as it was performed, no joint (the root included) outruns
+    the examples' fastest by more than 1.2x, its planted feet stay put and let go as often as the
+    examples lift theirs."""
+    from cmu_project import write_cmu_project
+
+    from studio.runtime.take_quality import lifts, measure
+
+    context = ProjectContext()
+    context.open(write_cmu_project(data_dir, tmp_path / "cmu"))
+    tab = shown_performance_tab(qtbot, context, (1100, 760))
+    try:
+        tab.timer.stop()
+        clock = FakeClock()
+        tab.ticks = TickClock(clock)
+        tab.ticks.tick()
+        rng = np.random.default_rng(5)
+        tab.selection.clicked.emit(-0.5, 0.0)  # the jump
+        tab.tick()
+        qtbot.mouseClick(tab.takes.record, Qt.MouseButton.LeftButton)
+        recorder = tab.session.recorder
+        for i in range(200):  # display-like ticks of 8-40 ms, about 4.8 s
+            clock.now += rng.uniform(0.008, 0.040)
+            if i == 20:
+                tab.execute()
+            tab.tick()
+        qtbot.mouseClick(tab.takes.record, Qt.MouseButton.LeftButton)
+        [record] = context.project.performance.takes
+        motion = bvh.load(context.project.path(record["file"]))
+        built = context.built
+        figures = measure(recorder.take, motion, built.character, built.features)
+        assert recorder.take.report()["actions"]["jump"]["completed"] == 1
+        assert motion.frame_time == pytest.approx(1 / 120, abs=1e-6) and figures["duration_error_frames"] <= 1.0
+        assert figures["fastest_joint_m_s"] <= 1.2 * built.action("jump").top_speed, figures
+        assert figures["slide_cm"] <= 1.0 and figures["ik_miss_mm"] <= 1.0, figures
+        assert figures["pin_releases"] <= max(lifts(e.contacts) for e in built.action("jump").examples), figures
+    finally:
+        tab.devices.stop()
