@@ -294,31 +294,38 @@ def test_the_t_slider_pushes_holds_and_undoes_an_action_and_the_wheel_pushes_it_
     assert max(times) == 1.0 and tab.session.output.state is not ActionState.EXECUTING
 
 
-def test_a_recorded_walk_lasts_as_long_as_it_was_performed_and_keeps_its_feet(tab, qtbot):
-    from studio.runtime.take_quality import measure
-
+def _record_action(tab, qtbot, at, ticks, seed):
+    """Click the action at `at` in the selection space, record `ticks` display-like ticks (8-40 ms)
+    executing it at the 20th; returns the recorder, the take's record, its motion read back and
+    the clock's last time."""
     tab.timer.stop()
     clock = FakeClock()
     tab.ticks = TickClock(clock)
     tab.ticks.tick()
-    rng = np.random.default_rng(4)
-    tab.selection.clicked.emit(0.5, 0.0)  # the walk
+    rng = np.random.default_rng(seed)
+    tab.selection.clicked.emit(*at)
     tab.tick()
     qtbot.mouseClick(tab.takes.record, Qt.MouseButton.LeftButton)
     recorder = tab.session.recorder
-    for i in range(150):  # display-like ticks of 8-40 ms, about 3.6 s
+    for i in range(ticks):
         clock.now += rng.uniform(0.008, 0.040)
         if i == 20:
             tab.execute()
         tab.tick()
     qtbot.mouseClick(tab.takes.record, Qt.MouseButton.LeftButton)
     [record] = tab.context.project.performance.takes
-    motion = bvh.load(tab.context.project.path(record["file"]))
+    return recorder, record, bvh.load(tab.context.project.path(record["file"])), clock.now
+
+
+def test_a_recorded_walk_lasts_as_long_as_it_was_performed_and_keeps_its_feet(tab, qtbot):
+    from studio.runtime.take_quality import measure
+
+    recorder, record, motion, now = _record_action(tab, qtbot, (0.5, 0.0), 150, 4)  # the walk, about 3.6 s
     built = tab.context.built
     figures = measure(recorder.take, motion, built.character, built.features, "left")
     assert recorder.take.report()["actions"]["walk"]["completed"] == 1
     assert motion.frame_time == pytest.approx(1 / 30, abs=1e-9) and figures["duration_error_frames"] <= 1.0
-    assert record["duration_s"] == pytest.approx(clock.now - 1000.0 - recorder.take.steps[0][0], abs=1e-4)
+    assert record["duration_s"] == pytest.approx(now - 1000.0 - recorder.take.steps[0][0], abs=1e-4)
     assert figures["fastest_joint_m_s"] <= 1.2 * built.action("walk").top_speed
     assert figures["slide_cm"] <= 1.0 and figures["ik_miss_mm"] <= 1.0
 
@@ -368,8 +375,8 @@ def test_the_view_frames_the_character_and_its_key_pose_both(tab, qtbot):
 def test_a_jump_recorded_on_the_cmu_skeleton_is_timed_continuous_and_planted(qtbot, data_dir, tmp_path):
     """The Performance tab on capture the demo does not use (tests/cmu_project.py): a jump recorded
     at display-like ticks lasts as long as it was performed, no joint (the root included) outruns
-    the examples' fastest by more than 1.2x, its planted feet stay put and let go as often as the
-    examples lift theirs."""
+    the examples' fastest by more than 1.2x, its planted feet stay put and let go no more often
+    than an example lifts its feet."""
     from cmu_project import write_cmu_project
 
     from studio.runtime.take_quality import lifts, measure
@@ -378,23 +385,7 @@ def test_a_jump_recorded_on_the_cmu_skeleton_is_timed_continuous_and_planted(qtb
     context.open(write_cmu_project(data_dir, tmp_path / "cmu"))
     tab = shown_performance_tab(qtbot, context, (1100, 760))
     try:
-        tab.timer.stop()
-        clock = FakeClock()
-        tab.ticks = TickClock(clock)
-        tab.ticks.tick()
-        rng = np.random.default_rng(5)
-        tab.selection.clicked.emit(-0.5, 0.0)  # the jump
-        tab.tick()
-        qtbot.mouseClick(tab.takes.record, Qt.MouseButton.LeftButton)
-        recorder = tab.session.recorder
-        for i in range(200):  # display-like ticks of 8-40 ms, about 4.8 s
-            clock.now += rng.uniform(0.008, 0.040)
-            if i == 20:
-                tab.execute()
-            tab.tick()
-        qtbot.mouseClick(tab.takes.record, Qt.MouseButton.LeftButton)
-        [record] = context.project.performance.takes
-        motion = bvh.load(context.project.path(record["file"]))
+        recorder, _, motion, _ = _record_action(tab, qtbot, (-0.5, 0.0), 200, 5)  # the jump, about 4.8 s
         built = context.built
         figures = measure(recorder.take, motion, built.character, built.features)
         assert recorder.take.report()["actions"]["jump"]["completed"] == 1
