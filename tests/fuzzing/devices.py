@@ -218,23 +218,24 @@ class _Records(logging.Handler):
 
 
 def live_osc(datagrams: list[bytes]) -> tuple[ParseStats, ParseStats, str]:
-    """Send `datagrams` over UDP to a started OscDevice, each once the previous one was counted (so
-    no socket buffer overflows): (its stats, the stats of the same datagrams handed to a device
-    offline, what it printed)."""
+    """Send `datagrams` over UDP to a started OscDevice, each once all messages of the ones before
+    were counted (so no socket buffer overflows; waiting for the first message of a bundle of 1,000
+    let 60 KB datagrams pile up, and the counts were read before the last ones were handled): (its
+    stats, the stats of the same datagrams handed to a device offline, what it printed)."""
     from studio.runtime.devices.osc import OscDevice
 
-    offline = OscDevice(port=0)
+    offline, counted = OscDevice(port=0), []
     offline._push = lambda frame, **_: None
     for datagram in datagrams:
         offline.receive(datagram)
+        counted.append(offline.stats.messages)
     printed = io.StringIO()
     with redirect_stderr(printed), OscDevice(port=0) as device:
         sender = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        for datagram in datagrams:
-            before = device.stats.messages
+        for datagram, total in zip(datagrams, counted):
             sender.sendto(datagram, device.address)
             deadline = time.monotonic() + 2
-            while device.stats.messages == before and time.monotonic() < deadline:
+            while device.stats.messages < total and time.monotonic() < deadline:
                 time.sleep(0.0001)
         sender.close()
         return device.stats, offline.stats, printed.getvalue()
