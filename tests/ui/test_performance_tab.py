@@ -190,8 +190,9 @@ def test_a_device_that_goes_away_holds_the_pose_and_says_so(tab, qtbot, data_dir
     device = tab.devices.device
     qtbot.waitUntil(lambda: device.status == "disconnected", timeout=3000)  # the 0.95 s wave ended
     qtbot.waitUntil(lambda: tab.devices.status.text.startswith("disconnected"), timeout=1000)
-    assert tab.session.hand_frames == frames
-    assert tab.devices.counts.text == f"{frames} frames · 3 malformed · 0 dropped"
+    # the status can read "disconnected" a tick before the session has drained the last frames
+    qtbot.waitUntil(lambda: tab.session.hand_frames == frames, timeout=1000)
+    qtbot.waitUntil(lambda: tab.devices.counts.text == f"{frames} frames · 3 malformed · 0 dropped", timeout=1000)
     held = tab.stage.figure.positions.copy()
     qtbot.wait(200)
     np.testing.assert_allclose(tab.stage.figure.positions, held)  # the pose holds at the last input
