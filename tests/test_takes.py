@@ -142,3 +142,23 @@ def test_pose_control_over_its_whole_range_keeps_the_feet_planted(which, request
     feet = np.array([out.contacts for _, _, out in take.steps]).reshape(-1, 2, 2).any(axis=2)
     assert feet.mean() > 0.95 and figures["pin_releases"] <= (0 if which == "demo" else 1), figures
     assert figures["slide_cm"] <= 1.0 and figures["ik_miss_mm"] <= 1.0, figures
+
+
+@pytest.mark.parametrize("which, name", [("demo", "kick"), ("demo", "walk"), ("cmu", "jump")])
+def test_fingers_that_reshape_an_action_as_it_plays_move_no_joint_faster_than_the_examples(which, name, request, tmp_path):
+    """φ swept over [-1, 1] at 0.7-1.7 Hz while the action plays: the action's φ follows as fast
+    as keeps every joint within the speed limit. Before, it followed at once: on the CMU jump a
+    finger moved 8.7 m/s (1.36x the examples) and the stance toe 68 cm/s."""
+    project, built = request.getfixturevalue(which)
+    position = np.array(project.action_model(name).position)
+    controller, take, clock = built.controller(), Take(), 0.0
+    for i in range(240):
+        dt = 0.0 if i == 0 else 1 / 60
+        clock += dt
+        phi = np.sin(2 * np.pi * clock * np.array([0.7, 1.1, 1.7]))
+        controls = Controls(np.zeros(built.pose.k), phi, 0.0, position, execute=i == 0)
+        take.record(dt, controls, controller.step(controls, dt))
+    assert take.report()["actions"][name]["starts"] == 1
+    bvh.save(take.to_motion(built.character, 30), tmp_path / "take.bvh")
+    figures = measure(take, bvh.load(tmp_path / "take.bvh"), built.character, built.features)
+    assert figures["fastest_joint_m_s"] <= 1.2 * _examples_fastest(project, built, name), figures

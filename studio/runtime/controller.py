@@ -117,6 +117,7 @@ class Controller:
         self.blend = 0.0
         self.source: np.ndarray | None = None
         self.offset = np.zeros(3)  # where the current action is played, on the ground
+        self.phi = np.zeros(0)  # the φ the current action plays at (toward the asked one: _shape)
         self.snapshot: np.ndarray | None = None
         self.armed = True
         self.output: np.ndarray | None = None
@@ -172,7 +173,7 @@ class Controller:
         self.source_contacts = self.output_contacts
         self.state, self.action, self.tau, self.autoplay = ActionState.EXECUTING, model, 0.0, controls.execute
         self.blend = 0.0
-        phi = _fit(controls.phi, model.n_phi)
+        self.phi = phi = _fit(controls.phi, model.n_phi)
         source = base if self.source is None else self.output
         self.offset = self._offset(model, phi, source)
         self.speed_limit = SPEED_LIMIT * model.top_speed
@@ -180,12 +181,12 @@ class Controller:
 
     def _advance(self, controls: Controls, dt: float, base: np.ndarray,
                  base_contacts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        model = self.action
-        phi = _fit(controls.phi, model.n_phi)
-        rate = self.settings.execution_speed / max(model.duration(phi), 1e-3)
+        model, last = self.action, self.tau
+        rate = self.settings.execution_speed / max(model.duration(self.phi), 1e-3)
         past = self.state is ActionState.PAST_NO_RETURN
         target = 1.0 if (past or self.autoplay) else min(max(controls.t, 0.0), 1.0)
         self.tau = min(max(self.tau + min(max(target - self.tau, -rate * dt), rate * dt), 0.0), 1.0)
+        phi = self._shape(model, _fit(controls.phi, model.n_phi), last, dt)
         if self.tau >= model.no_return:
             self.state = ActionState.PAST_NO_RETURN
         action, action_contacts = model.at(phi, self.tau)
@@ -200,6 +201,19 @@ class Controller:
         if self.tau >= 1.0 or (self.tau <= 0.0 and target <= 0.0):
             self._end(f, contacts)
         return f, contacts
+
+    def _shape(self, model: ActionModel, asked: np.ndarray, last: float, dt: float) -> np.ndarray:
+        """The φ the action plays at after dt: `asked`, or as far toward it from the φ it played at
+        as keeps every joint of the action pose (taken linear in φ) within the speed limit of where
+        it stood last step (normalised time `last`), as a transition's weight is (blend_limit)."""
+        if np.array_equal(asked, self.phi):
+            return self.phi
+        poses = np.stack([model.feature_at(self.phi, last), model.feature_at(self.phi, self.tau),
+                          model.feature_at(asked, self.tau)])
+        before, now, then = self.pose_model.features.decode(poses).global_positions[:, self.body]
+        progress = limited_progress(0.0, 1.0, before, now, then, self.speed_limit * dt)
+        self.phi = self.phi + progress * (asked - self.phi)
+        return self.phi
 
     def _end(self, last: np.ndarray, contacts: np.ndarray) -> None:
         """The action is over: blend from the pose it ends on (`last`, as shown) back into pose control."""
