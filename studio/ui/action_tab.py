@@ -5,8 +5,8 @@ import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QSignalBlocker, Qt
 from PySide6.QtWidgets import (
-    QCheckBox, QDoubleSpinBox, QHBoxLayout, QLabel, QMenu, QSpinBox, QSplitter, QTableWidget, QTableWidgetItem,
-    QVBoxLayout, QWidget,
+    QCheckBox, QDoubleSpinBox, QHBoxLayout, QHeaderView, QLabel, QMenu, QSpinBox, QSplitter, QTableWidget,
+    QTableWidgetItem, QVBoxLayout, QWidget,
 )
 
 from studio.model.action_model import ActionModel, warp
@@ -130,10 +130,14 @@ class ActionModelTab(QWidget):
                                        "by itself; or drag the orange line below")
         self.no_return_spin.valueChanged.connect(self._on_no_return_spin)
         self.examples = QTableWidget(0, 4)
-        self.examples.setHorizontalHeaderLabels(("Motion", "Trim", "Key frame", "Duration"))
+        self.examples.setHorizontalHeaderLabels(("Motion", "Trim", "Key", "Duration"))
+        self.examples.horizontalHeaderItem(2).setToolTip("The frame of the primary key pose")
         self.examples.verticalHeader().hide()
         self.examples.setEditTriggers(QTableWidget.EditTrigger.NoEditTriggers)
-        self.examples.horizontalHeader().setStretchLastSection(True)
+        columns = self.examples.horizontalHeader()  # a long motion id elides; trim, key and duration stay whole
+        columns.setSectionResizeMode(0, QHeaderView.ResizeMode.Stretch)
+        for column in (1, 2, 3):
+            columns.setSectionResizeMode(column, QHeaderView.ResizeMode.ResizeToContents)
         self.examples.setSelectionBehavior(QTableWidget.SelectionBehavior.SelectRows)
         self.examples.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
         self.examples.customContextMenuRequested.connect(self._on_examples_menu)
@@ -243,7 +247,7 @@ class ActionModelTab(QWidget):
             values = (clip.id, f"{clip.trim[0]}–{clip.trim[1]}", str(clip.key_frame), f"{example.duration:.2f} s")
             for column, text in enumerate(values):
                 self.examples.setItem(i, column, QTableWidgetItem(text))
-        self.examples.resizeColumnsToContents()
+            self.examples.item(i, 0).setToolTip(clip.id)
         features = model.features
         keys = [features.decode(e.features[e.key]).global_positions for e in model.examples]
         self.key_poses.set_poses(features.character, features.ancestors, keys,

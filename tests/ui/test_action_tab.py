@@ -106,3 +106,22 @@ def test_a_project_without_action_models_empties_the_list(qtbot, context, tmp_pa
     context.new(tmp_path / "empty")
     assert tabs.models.count() == 0 and not tabs.view.isEnabled()
     assert tabs.view.title.text() == "No action model named 'jab'"
+
+
+def test_the_examples_table_shows_every_column_whole(qtbot, context):
+    """In the tab's narrow examples column, a long motion id elides (its tooltip has it) and the trim,
+    key and duration stay whole."""
+    tab = ActionModelTab(context, "walk")
+    qtbot.addWidget(tab)
+    tab.resize(1280, 800)
+    tab.show()
+    qtbot.waitExposed(tab)
+    table = tab.examples
+    header = table.horizontalHeader()
+    assert [table.horizontalHeaderItem(c).text() for c in range(4)] == ["Motion", "Trim", "Key", "Duration"]
+    assert header.sectionViewportPosition(3) + header.sectionSize(3) <= table.viewport().width()
+    for row in range(table.rowCount()):
+        for column in (1, 2, 3):
+            item = table.item(row, column)
+            assert header.sectionSize(column) >= table.fontMetrics().horizontalAdvance(item.text())
+        assert table.item(row, 0).toolTip() == table.item(row, 0).text()
