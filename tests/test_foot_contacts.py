@@ -95,3 +95,31 @@ def test_an_extrapolating_phi_plays_no_joint_faster_than_the_examples(small_buil
         speed = np.linalg.norm(np.diff(positions, axis=0), axis=-1).max() / (duration / 199)
         assert speed <= 1.05 * walk.top_speed
     assert walk.duration(np.full(walk.n_phi, 0.3)) == walk.duration(np.full(walk.n_phi, 0.3 + DURATION_STEP / 4))
+
+
+def test_a_project_of_cmu_takes_stands_its_idle_feet_on_the_floor(data_dir, tmp_path):
+    """Captures do not share a floor: CMU 01_01's standing feet are 2.2 cm higher over its y = 0 than
+    Bandai's, the Xia retargets' 4.3 cm lower. A project whose character is 01_01 held its idle toes
+    2.9-3.4 cm too high (3.2 cm of air under the drawn feet); now its feet stand as Bandai's, their
+    lowest joint SOLE_CLEARANCE leg lengths over the floor."""
+    from studio.model.character import SOLE_CLEARANCE, character_of
+    from studio.motion import bvh
+    from studio.motion.units import leg_length
+    from studio.project import Project, UndoStack
+    from studio.project.importing import import_command, import_motions
+
+    for rel, low, high in (("cmu/jump/01_01.bvh", 1.8, 2.6), ("cmu/walk/xia_neutral_01_000.bvh", -4.7, -3.9),
+                           ("bandai/walk/dataset-1_walk_normal_001.bvh", 0.0, 0.0)):
+        assert low <= 100 * character_of(bvh.load(data_dir / rel)).lift <= high, rel  # cm; Bandai's as it is
+    project = Project(folder=tmp_path)
+    files = [data_dir / "cmu/jump/01_01.bvh", data_dir / "cmu/walk/xia_neutral_01_000.bvh"]
+    UndoStack().push(import_command(project, import_motions(project, files).clips))
+    for frame in (100, 1200, 1450, 2000):  # 01_01 standing between hops
+        project.add_pose_example("01_01", frame)
+    built = project.build()
+    character = built.character
+    idle = built.pose.synthesize(np.zeros(built.pose.k)).global_positions
+    clearance = SOLE_CLEARANCE * leg_length(character.skeleton, character.roles) * character.metres_per_unit
+    for side in "lr":
+        lowest = idle[[character.roles[f"ankle_{side}"], character.roles[f"toes_{side}"]], 1].min()
+        assert 0 <= lowest - clearance < 0.013  # m; it was 0.029-0.034

@@ -12,11 +12,17 @@ from studio.motion.motion import Motion
 from studio.motion.rig import Rig, make_rig
 from studio.motion.roles import JointRoles, detect_roles
 from studio.motion.skeleton import Skeleton
-from studio.motion.units import estimate_scale
+from studio.motion.units import estimate_scale, leg_length
 
 from .contacts import CONTACT_HEIGHT_M, ground_height
 
 UP = np.array([0.0, 1.0, 0.0])
+SOLE_CLEARANCE = 0.053
+"""Height of a standing foot's lowest joint (the toes or the ankle) above the floor, in leg lengths
+(thigh + shin): Bandai's stand 4.25 cm above its floor on a 0.80 m leg, in every take."""
+FLOOR_TOLERANCE_M = 0.01
+"""A character's floor this close to where `SOLE_CLEARANCE` puts it is taken as it is (Bandai's
+files: within 0.4 mm)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -45,6 +51,17 @@ class Character:
     def ground(self) -> float | None:
         """The floor of the character's own file (model.contacts.ground_height), metres; None without one."""
         return None if self.reference is None else motion_ground(self, self.reference)
+
+    @cached_property
+    def lift(self) -> float:
+        """How far the character's floor (`ground`) lies above the studio's (metres), where its standing
+        feet's lowest joints are `SOLE_CLEARANCE` leg lengths up: 0 within `FLOOR_TOLERANCE_M` or
+        without a file of its own. CMU 01_01's floor is 2.2 cm high (a project of its takes held its
+        idle toes 3.2 cm over the drawn floor), the Xia retargets' 4.3 cm low (their toe joints on it)."""
+        if self.ground is None:
+            return 0.0
+        lift = self.ground - SOLE_CLEARANCE * leg_length(self.skeleton, self.roles) * self.metres_per_unit
+        return lift if abs(lift) > FLOOR_TOLERANCE_M else 0.0
 
     @property
     def rest_translations(self) -> np.ndarray:
@@ -101,10 +118,11 @@ def ground_offset(character: Character, motion: Motion) -> float:
 @dataclass(frozen=True)
 class LocalFrame:
     """An example motion's local frame: origin at the base foot's initial position on the motion's
-    floor (`ground_offset`: the character's floor unless the file's lies elsewhere), z along the
-    initial body orientation (horizontal), y up, x = y × z (right-handed, det = +1)."""
+    floor (`ground_offset`: the character's floor unless the file's lies elsewhere; the character's
+    floor where its feet stand on the studio's, `Character.lift`), z along the initial body
+    orientation (horizontal), y up, x = y × z (right-handed, det = +1)."""
 
-    origin: np.ndarray  # (3,) metres, y = the file's floor above the character's
+    origin: np.ndarray  # (3,) metres, y = the file's floor above the studio's
     yaw: float  # radians about +Y, 0 = +Z, positive toward +X
 
     @property
@@ -140,7 +158,8 @@ def local_frame(
     positions = character.transforms(motion, [start])[0][0]
     ankle = positions[character.roles["ankle_l" if base_foot == "left" else "ankle_r"]]
     yaw = facing_yaw(character, positions) if yaw_deg is None else np.radians(yaw_deg)
-    return LocalFrame(origin=np.array([ankle[0], ground_offset(character, motion), ankle[2]]), yaw=float(yaw))
+    floor = ground_offset(character, motion) + character.lift
+    return LocalFrame(origin=np.array([ankle[0], floor, ankle[2]]), yaw=float(yaw))
 
 
 def character_of(motion: Motion, sample_frames: int = 24) -> Character:
