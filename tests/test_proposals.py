@@ -183,6 +183,16 @@ def test_a_forward_jump_is_a_jump_not_a_gait(data_dir):
     assert angle_between(np.radians(example.orientation.value), np.radians(-90)) < np.radians(15)  # faces -X
 
 
+def test_a_hop_from_one_foot_in_place_is_a_jump(data_dir):
+    """CMU 131_03 "Start Hop Stop" leaps off the right foot onto the left (README §5: take-off 797,
+    apex 812, landing 827); a take in place needs no two-footed take-off."""
+    motion = bvh.load(data_dir / "other-skeletons" / "cmu-3dsmax_131_03.bvh")
+    proposal = propose(character_of(motion), motion)
+    assert proposal.kind.value == "jump" and len(proposal.examples) == 1
+    example = proposal.examples[0]
+    assert abs(example.key_frame.value - 812) <= 3 and abs(example.no_return_frame.value - 797) <= 3
+
+
 def test_runs_are_gaits_not_jumps(data_dir):
     """A run's flights follow a one-footed push-off: not a jump."""
     for rel in ("run/dataset-2_run_normal_001.bvh", "dash/dataset-1_dash_active_001.bvh"):

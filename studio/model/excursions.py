@@ -26,9 +26,9 @@ NAMES = {"hand_l": "left hand", "hand_r": "right hand", "ankle_l": "left foot", 
 AIRBORNE_S = 0.1
 """Both feet off the ground together for this long: a jump's flight ..."""
 TOGETHER_S = 0.1
-"""... when they left the ground within this of each other (a two-footed take-off; a run's flight
-follows a one-footed push-off, the other foot off the ground for 0.3 s already in every Bandai run
-and dash)."""
+"""... and, in a take that travels, when they left the ground within this of each other (a
+two-footed take-off; a run's flight follows a one-footed push-off, the other foot off the ground for
+0.3 s already in every Bandai run and dash). In place, a leap from one foot counts (CMU 131_03's hop)."""
 STAND_M = 0.02
 """A jump's pelvis this close to its height at rest stands (before the take-off's crouch, after the
 landing's)."""
@@ -118,16 +118,16 @@ def moving_effector(tracks: Tracks, reach: dict[str, np.ndarray]) -> Effector:
     return Effector((main,), reach[main], False, False)
 
 
-def flights(tracks: Tracks) -> list[tuple[int, int]]:
-    """[start, stop) of every run of frames with both feet off the ground at least `AIRBORNE_S` long,
-    after both left it within `TOGETHER_S`; flights less than `BOUNCE_S` apart are one (a stumble on
-    landing)."""
+def flights(tracks: Tracks, two_footed: bool = False) -> list[tuple[int, int]]:
+    """[start, stop) of every run of frames with both feet off the ground at least `AIRBORNE_S` long
+    (`two_footed`: after both left it within `TOGETHER_S`); flights less than `BOUNCE_S` apart are one
+    (a stumble on landing)."""
     ground = {side: tracks.on_ground(side) for side in "lr"}
     airborne = ~ground["l"] & ~ground["r"]
     merged: list[tuple[int, int]] = []
     for a, b in runs(airborne, odd_frames(tracks, AIRBORNE_S)):
         left = [np.flatnonzero(ground[side][:a]) for side in "lr"]
-        if any(on.size == 0 or a - 1 - on[-1] > TOGETHER_S / tracks.frame_time for on in left):
+        if two_footed and any(on.size == 0 or a - 1 - on[-1] > TOGETHER_S / tracks.frame_time for on in left):
             continue
         if merged and a - merged[-1][1] < BOUNCE_S / tracks.frame_time:
             merged[-1] = (merged[-1][0], b)

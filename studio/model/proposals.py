@@ -37,8 +37,9 @@ The criteria, and why:
   far from where the fist goes (the jabs' hips yaw -71...-79° while the fist goes to 0°); else the
   facing at the first frame. Base foot: the foot planted at the key pose; where both are, the one
   that moves less through the example; where neither moves, the left (the convention).
-- **Jumps**. A take where both feet leave the ground within `TOGETHER_S` of each other and stay off
-  it for `AIRBORNE_S` is a jump (a run's flights follow a one-footed push-off): each flight is a
+- **Jumps**. A take where both feet stay off the ground for `AIRBORNE_S` is a jump; one that
+  travels, only when they left it within `TOGETHER_S` of each other (a run's flights follow a
+  one-footed push-off; in place, CMU 131_03's hop leaps from one foot to the other): each flight is a
   repetition, trimmed from where the pelvis starts to sink into the take-off's crouch to where it has
   risen out of the landing's (`excursions.jumps`; the arms swing on between hops, so the body never
   settles), its key the pelvis's highest point, its time of no return the take-off (once in the air
@@ -150,7 +151,7 @@ def propose(character: Character, motion: Motion) -> MotionProposal:
     if tracks.frames < 3:
         return _nothing(tracks, "the motion has fewer than 3 frames")
     share = float(np.mean(tracks.pelvis_speed >= TRAVEL_SPEED))
-    airborne = flights(tracks)
+    airborne = flights(tracks, two_footed=share >= 0.75)
     if share >= 0.75 and not airborne:
         why = f"locomotion: the pelvis travels faster than {TRAVEL_SPEED:g} m/s in {100 * share:.0f}% of the frames"
         return MotionProposal(Proposed("gait", min(1.0, share), why), "feet", _gait_examples(tracks),
