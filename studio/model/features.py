@@ -73,6 +73,19 @@ def _from_euler(angles: np.ndarray) -> np.ndarray:
     return (products.reshape(angles.shape[:-1] + (27,)) @ _EULER_TERMS).reshape(angles.shape[:-1] + (3, 3))
 
 
+def _basic_index(joints) -> slice | np.ndarray:
+    """Joint indices as a slice where they are evenly spaced (length 1 where all are one joint, which
+    broadcasts as a parent), else as they are: basic indexing gives a view, where an index array
+    gathers a copy (and setting through it scatters), the larger part of a small batch's cost."""
+    joints = np.asarray(joints, dtype=int)
+    if len(joints) and (joints == joints[0]).all():
+        return slice(int(joints[0]), int(joints[0]) + 1)
+    steps = np.diff(joints)
+    if len(joints) > 1 and joints[0] < joints[1] and (steps == steps[0]).all():
+        return slice(int(joints[0]), int(joints[-1]) + 1, int(steps[0]))
+    return joints
+
+
 def _mean_rotation(matrices: np.ndarray) -> np.ndarray:
     """(N, 3, 3) -> (3, 3) chordal mean rotation (scipy's Rotation.mean)."""
     return Rotation.from_matrix(matrices).mean().as_matrix()
@@ -150,13 +163,15 @@ class FeatureSpace:
         self.rest_knees, self.knee_offsets, self.ankle_offsets = self.rest_local[self.knees], offsets[self.knees], offsets[self.ankles]
         self.leg_children = np.concatenate([self.hips, self.knees, self.ankles])
         self.leg_parents = np.concatenate([self.hip_parents, self.hips, self.knees])
+        self.joint_index = _basic_index(self.joints)
+        self.leg_index = tuple(_basic_index(joints) for joints in (self.hip_parents, self.hips, self.knees, self.ankles))
 
     def _levels(self, joints: list[int]) -> list[tuple[np.ndarray, np.ndarray]]:
         """`joints` grouped by depth in the hierarchy (parents before children), with their
-        parents, so each group's forward kinematics is one batched step."""
+        parents, so each group's forward kinematics is one batched step (indexed by `_basic_index`)."""
         depth = {j: len(self._path(-1, j)) for j in joints}
         levels = [np.array([j for j in joints if depth[j] == d]) for d in sorted(set(depth.values()))]
-        return [(level, self.character.skeleton.parents[level]) for level in levels]
+        return [(_basic_index(level), _basic_index(self.character.skeleton.parents[level])) for level in levels]
 
     def _path(self, top: int, joint: int) -> list[int]:
         """Joints strictly between `top` and `joint` on the chain (top = -1: the whole chain)."""
@@ -236,7 +251,7 @@ class FeatureSpace:
         links = np.empty((n,) + self.rest_links.shape)
         links[:] = self.rest_links
         local = links[..., :3, :3]
-        local[:, self.joints] = self.rest_joints @ rotations[:, 3:]
+        local[:, self.joint_index] = self.rest_joints @ rotations[:, 3:]
         transforms = links.copy()  # every joint's rows are set below; the last, [0 0 0 1], is the links'
         positions, world = transforms[..., :3, 3], transforms[..., :3, :3]
 
@@ -279,9 +294,9 @@ class FeatureSpace:
         """Both legs by one batched two-bone IK: hips from their parents, knees by the swivel,
         ankles at the (clamped) foot targets with the feet's orientations."""
         n = f.shape[0]
-        hips, knees, ankles = self.hips, self.knees, self.ankles
+        hip_parents, hips, knees, ankles = self.leg_index
         positions, world = transforms[..., :3, 3], transforms[..., :3, :3]
-        transforms[:, hips] = transforms[:, self.hip_parents] @ links[:, hips]  # the hips, their thighs at rest
+        transforms[:, hips] = transforms[:, hip_parents] @ links[:, hips]  # the hips, their thighs at rest
         rest_thigh, hip = world[:, hips], positions[:, hips]
         pelvis = deltas[:, 0, None]  # (n, 1, 3, 3): R·DOWN and R·FORWARD are its columns
         down, forward = -pelvis[..., :, 1], pelvis[..., :, 2]
