@@ -84,6 +84,19 @@ class ActionModel:
     def n_phi(self) -> int:
         return self.pca.k
 
+    @cached_property
+    def phi_reach(self) -> np.ndarray:
+        """(n',) how far the farthest joint of the action pose moves per unit of each φ component,
+        from φ = 0 to ±1 at PHI_REACH_SAMPLES times (metres): what a small change of φ moves at
+        most, so that the controller checks the poses of a larger one only."""
+        times = np.linspace(0.0, 1.0, PHI_REACH_SAMPLES)
+        corners = np.vstack([np.zeros(self.n_phi), np.eye(self.n_phi), -np.eye(self.n_phi)])
+        poses = np.concatenate([self.feature_at(phi, times) for phi in corners])
+        positions = self.features.decode(poses).global_positions.reshape(len(corners), len(times), -1, 3)
+        body = [j for j in range(positions.shape[2]) if j not in self.features.ancestors]
+        moved = np.linalg.norm(positions[1:, :, body] - positions[:1, :, body], axis=-1).max(axis=(1, 2))
+        return np.maximum(moved[: self.n_phi], moved[self.n_phi:])
+
     @property
     def idle_dofs(self) -> tuple[str, ...]:
         """The left fingers that drive no component: they do nothing (METHOD §6)."""
@@ -194,6 +207,7 @@ def _listed(words: tuple[str, ...]) -> str:
 
 
 DURATION_STEP = 0.05
+PHI_REACH_SAMPLES = 33
 
 
 @lru_cache(maxsize=4096)

@@ -95,6 +95,9 @@ joint faster than this multiple of the action's top speed (blend_limit.limited_p
 released by the foot lock keeps under it too."""
 IDLE_SPEED_LIMIT = 1.0
 """m/s: the speed limit of the feet (foot_lock) before any action has played."""
+FREE_SHARE = 0.2
+"""A change of an action's φ that moves no joint (ActionModel.phi_reach) by more than this share
+of the speed limit's step is taken as asked: the takes' target allows 1.2x the examples' speed."""
 
 
 class Controller:
@@ -206,8 +209,9 @@ class Controller:
         """The φ the action plays at after dt: `asked`, or as far toward it from the φ it played at
         as keeps every joint of the action pose (taken linear in φ) within the speed limit of where
         it stood last step (normalised time `last`), as a transition's weight is (blend_limit)."""
-        if np.array_equal(asked, self.phi):
-            return self.phi
+        if np.abs(asked - self.phi) @ model.phi_reach <= FREE_SHARE * self.speed_limit * dt:
+            self.phi = asked  # it moves no joint by more than FREE_SHARE of the limit: no poses to check
+            return asked
         poses = np.stack([model.feature_at(self.phi, last), model.feature_at(self.phi, self.tau),
                           model.feature_at(asked, self.tau)])
         before, now, then = self.pose_model.features.decode(poses).global_positions[:, self.body]
