@@ -154,8 +154,6 @@ class FeatureSpace:
         # what every decode needs, built once: the angles' columns (pelvis, feet, joints), each
         # joint's transform to its parent at rest, [rest rotation | bone offset; 0 0 0 1]
         self.angle_columns = np.r_[3:6, 9:12, 15:18, 20:self.size]
-        self.ankle_columns = np.r_[6:9, 12:15]
-        self.foot_angle_columns = np.r_[9:12, 15:18]
         self.rest_links = np.zeros((skeleton.num_joints, 4, 4))
         self.rest_links[:, :3, :3], self.rest_links[:, :3, 3], self.rest_links[:, 3, 3] = self.rest_local, offsets, 1.0
         self.offsets = offsets  # (J, 3) metres
@@ -272,7 +270,8 @@ class FeatureSpace:
         self._chain(self.above_legs, transforms, links)
         self._solve_legs(f, deltas, transforms, links)
         self._chain(self.below_legs, transforms, links)
-        placed = self._placement(position, yaw) @ transforms
+        at_origin = yaw == 0 and not any(position)  # the identity placement: no product
+        placed = transforms if at_origin else self._placement(position, yaw) @ transforms
         pose = Pose(np.ascontiguousarray(placed[..., :3, 3]), np.ascontiguousarray(placed[..., :3, :3]),
                     np.ascontiguousarray(local))
         return pose[0] if single else pose
@@ -300,7 +299,7 @@ class FeatureSpace:
         rest_thigh, hip = world[:, hips], positions[:, hips]
         pelvis = deltas[:, 0, None]  # (n, 1, 3, 3): R·DOWN and R·FORWARD are its columns
         down, forward = -pelvis[..., :, 1], pelvis[..., :, 2]
-        targets = f[:, self.ankle_columns].reshape(n, 2, 3)
+        targets = self._feet_view(f)[..., :3]
         knee, ankle, bend = solve_knee(hip, targets, f[:, 18:20], self.lengths[:, 0], self.lengths[:, 1], down, forward)
         aimed, defined = aim_rotation(self.leg_frames, np.stack([knee - hip, ankle - knee]), bend)
         thigh_rot = np.where(defined[0][..., None, None], aimed[0], rest_thigh)
@@ -313,19 +312,24 @@ class FeatureSpace:
         links[:, self.leg_children, :3, :3] = np.swapaxes(world[:, self.leg_parents], -1, -2) @ world[:, self.leg_children]
 
     # ------------------------------------------------------------------ feet and reach
+    @staticmethod
+    def _feet_view(f: np.ndarray) -> np.ndarray:
+        """(N, 2, 6) each foot's position and angles (f[:, 6:18], the layout's foot_l, foot_r), a
+        view of f (N, D): read and written without gathering."""
+        return f[:, 6:18].reshape(f.shape[0], 2, 6)
+
     def feet(self, f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Ankle positions (N, 2, 3) and foot (ankle) rotations (N, 2, 3, 3) of feature vectors
-        (N, D), in their frame."""
-        n = f.shape[0]
-        rotations = _from_euler(f[:, self.foot_angle_columns].reshape(n, 2, 3)) @ self.ref_ankles
-        return f[:, self.ankle_columns].reshape(n, 2, 3), rotations
+        """Ankle positions (N, 2, 3), a view of f, and foot (ankle) rotations (N, 2, 3, 3) of
+        feature vectors (N, D), in their frame."""
+        feet = self._feet_view(f)
+        return feet[..., :3], _from_euler(feet[..., 3:]) @ self.ref_ankles
 
     def with_feet(self, f: np.ndarray, ankles: np.ndarray, rotations: np.ndarray) -> np.ndarray:
         """Feature vectors (N, D) with the feet (as `feet` gives them) replaced."""
         f = np.array(f, dtype=float)
-        n = f.shape[0]
-        f[:, self.ankle_columns] = ankles.reshape(n, 6)
-        f[:, self.foot_angle_columns] = _to_euler(rotations @ np.swapaxes(self.ref_ankles, -1, -2)).reshape(n, 6)
+        feet = self._feet_view(f)
+        feet[..., :3] = ankles
+        feet[..., 3:] = _to_euler(rotations @ np.swapaxes(self.ref_ankles, -1, -2))
         return f
 
     def contact_points(self, f: np.ndarray) -> np.ndarray:
