@@ -35,14 +35,16 @@ def _integer(literal: str) -> int | LongInteger:
 
 
 def decode(raw: bytes) -> str:
-    """UTF-8 bytes as text (a BOM is skipped); ValueError naming the bad byte and its line."""
+    """UTF-8 bytes as text (a BOM is skipped); ValueError naming the bad byte, and its line where
+    the bytes hold several (one line of a JSON Lines file is named by its reader)."""
     try:
         return raw.decode("utf-8-sig")
     except UnicodeDecodeError as error:
-        line = raw.count(b"\n", 0, error.start) + 1
         utf16 = raw.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE))
-        what = "UTF-16 text (save it as UTF-8)" if utf16 else f"UTF-8 text (byte {raw[error.start]:#04x})"
-        raise ValueError(f"not {what} (line {line})") from None
+        what = "UTF-16 text, not UTF-8 (save it as UTF-8)" if utf16 else f"not UTF-8 text (byte {raw[error.start]:#04x})"
+        line = raw.count(b"\n", 0, error.start) + 1
+        where = f" (line {line})" if b"\n" in raw.rstrip() else ""
+        raise ValueError(f"{what}{where}") from None
 
 
 def loads(text: str) -> Any:

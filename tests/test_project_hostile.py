@@ -43,7 +43,7 @@ def test_invalid_utf8_and_utf16_name_the_line(tmp_path):
     error = _refused(tmp_path, raw=raw)
     assert error.reason == f"not UTF-8 text (byte 0xff) (line {line})"
     error = _refused(tmp_path, raw=text.encode("utf-16"))
-    assert error.reason.startswith("not UTF-16 text (save it as UTF-8)")
+    assert error.reason.startswith("UTF-16 text, not UTF-8 (save it as UTF-8)")
     (tmp_path / "project.json").write_bytes(b"\xef\xbb\xbf" + text.encode())  # a BOM is fine
     assert load_project(tmp_path).motions[0].label == "left jab"
 

@@ -15,7 +15,7 @@ LINES = [
     ("deep", DEEP, "not readable: nested deeper than 64 lists and objects"),
     ("400 digits", '{"dt": ' + "9" * 400 + ', "t": ' + "9" * 400 + "}", "dt: expected a number of seconds >= 0, got a 400-digit integer"),
     ("5,000 digits", '{"dt": ' + "9" * 5000 + ', "t": ' + "9" * 5000 + "}", "dt: expected a number of seconds >= 0, got a 5000-digit integer"),
-    ("not UTF-8", b'{"dt": 0.1, "t": 0.5, "x": "\xff"}', "'utf-8' codec can't decode byte 0xff in position 28"),
+    ("not UTF-8", b'{"dt": 0.1, "t": 0.5, "x": "\xff"}', "not UTF-8 text (byte 0xff)"),  # was Python's codec message
 ]
 
 

@@ -156,7 +156,7 @@ def read_controls_jsonl(
             if not raw.strip():
                 continue
             try:
-                row = json_reading.loads(raw.decode("utf-8"))  # UnicodeDecodeError: a ValueError
+                row = json_reading.loads(json_reading.decode(raw))
                 if not isinstance(row, dict):
                     raise ValueError("a line must be a JSON object")
                 unknown = set(row) - _KEYS

@@ -122,7 +122,7 @@ def read_hand_stream(path: str | Path) -> list[HandFrame]:
             if not line.strip():
                 continue
             try:
-                data = json_reading.loads(line.decode("utf-8"))  # UnicodeDecodeError: a ValueError
+                data = json_reading.loads(json_reading.decode(line))
                 if not isinstance(data, dict) or set(data) - {"t", *SIDES} or "t" not in data:
                     raise ValueError(f"expected an object with t, left and right, got {json_reading.shown(data)}")
                 if _misfit(data["t"], (), [], "t") or not math.isfinite(data["t"]):
