@@ -23,7 +23,7 @@ from scipy.spatial.transform import Rotation
 
 from .character import Character, yaw_matrix
 from .contacts import floor_heights
-from .legs import _unit, aim_rotation, bone_frame, reach_shift, solve_knee, swivel_angle
+from .legs import _unit, aim_rotation, bone_frame, leg_rotations, reach_shift, solve_knee, swivel_angle
 
 EULER = "YZX"
 SIDES = ("l", "r")
@@ -132,6 +132,8 @@ class FeatureSpace:
         self.lengths = np.array([self.bone[s] for s in SIDES])  # (2, 2) thigh, shin
         self.leg_frames = np.stack([bone_frame(offsets[joints], np.array([self.knee_forward[s][i] for s in SIDES]))[0]
                                     for i, joints in enumerate((self.knees, self.ankles))])[:, None]  # (2, 1, 2, 3, 3) thigh, shin
+        self.leg_lengths = self.lengths.tolist()  # the same, and the frames per side, as floats for leg_rotations
+        self.leg_frame_rows = np.swapaxes(self.leg_frames[:, 0], 0, 1).tolist()  # (side, bone, 3, 3)
         self.ref_ankles = np.stack([self.ref_ankle[s] for s in SIDES])
         self.hip_chains = [self._path(self.pelvis, hip) + [hip] for hip in self.hips]
         self.leg_reach = self.lengths.sum(axis=1)  # (2,) the longest hip-ankle distance
@@ -300,16 +302,31 @@ class FeatureSpace:
         pelvis = deltas[:, 0, None]  # (n, 1, 3, 3): R·DOWN and R·FORWARD are its columns
         down, forward = -pelvis[..., :, 1], pelvis[..., :, 2]
         targets = self._feet_view(f)[..., :3]
-        knee, ankle, bend = solve_knee(hip, targets, f[:, 18:20], self.lengths[:, 0], self.lengths[:, 1], down, forward)
-        aimed, defined = aim_rotation(self.leg_frames, np.stack([knee - hip, ankle - knee]), bend)
-        thigh_rot = np.where(defined[0][..., None, None], aimed[0], rest_thigh)
-        shin_rot = np.where(defined[1][..., None, None], aimed[1], thigh_rot @ self.rest_knees)
+        if n == 1:  # one pose (a performance step): each leg in plain floats, same equations
+            thigh_rot, shin_rot = self._solve_legs_one(hip[0], targets[0], f[0, 18:20], down[0, 0], forward[0, 0], rest_thigh)
+        else:
+            knee, ankle, bend = solve_knee(hip, targets, f[:, 18:20], self.lengths[:, 0], self.lengths[:, 1], down, forward)
+            aimed, defined = aim_rotation(self.leg_frames, np.stack([knee - hip, ankle - knee]), bend)
+            thigh_rot = np.where(defined[0][..., None, None], aimed[0], rest_thigh)
+            shin_rot = np.where(defined[1][..., None, None], aimed[1], thigh_rot @ self.rest_knees)
         world[:, hips], world[:, knees] = thigh_rot, shin_rot
         world[:, ankles] = deltas[:, 1:3] @ self.ref_ankles
         knee = hip + np.einsum("nkab,kb->nka", thigh_rot, self.knee_offsets)
         positions[:, knees] = knee
         positions[:, ankles] = knee + np.einsum("nkab,kb->nka", shin_rot, self.ankle_offsets)
         links[:, self.leg_children, :3, :3] = np.swapaxes(world[:, self.leg_parents], -1, -2) @ world[:, self.leg_children]
+
+    def _solve_legs_one(self, hip, targets, swivels, down, forward, rest_thigh):
+        """(1, 2, 3, 3) thigh and shin rotations of one pose's legs by legs.leg_rotations (hip,
+        targets (2, 3), swivels (2,), down, forward (3,)); an undefined aim keeps the thigh's rest
+        rotation (rest_thigh (1, 2, 3, 3)) and puts the shin at rest under the thigh, as the batch does."""
+        down, forward = down.tolist(), forward.tolist()
+        thighs, shins = [], []
+        for k, (h, target, swivel) in enumerate(zip(hip.tolist(), targets.tolist(), swivels.tolist())):
+            thigh, shin = leg_rotations(h, target, swivel, *self.leg_lengths[k], down, forward, self.leg_frame_rows[k])
+            thighs.append(rest_thigh[0, k] if thigh is None else thigh)
+            shins.append(np.asarray(thighs[-1]) @ self.rest_knees[k] if shin is None else shin)
+        return np.array([thighs]), np.array([shins])
 
     # ------------------------------------------------------------------ feet and reach
     @staticmethod

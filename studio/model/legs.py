@@ -12,6 +12,8 @@ amount, and a straight knee keeps the swivel its thigh has, so it never jumps.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 KNEE_EPSILON_M = 1e-5
@@ -146,3 +148,62 @@ def reach_shift(hips: np.ndarray, targets: np.ndarray, reach: np.ndarray) -> np.
         if not moved:
             break
     return shift
+
+
+# ---------------------------------------------------------------------- one leg in plain floats
+# A decode of one pose (each performance step) solves two legs of 3-vectors, where numpy's cost
+# per call (a few µs) is most of the time: the same equations on Python floats, tuples of 3.
+
+def _dot(a, b) -> float:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _cross3(a, b) -> tuple:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _scaled(a, s: float) -> tuple:
+    return (s * a[0], s * a[1], s * a[2])
+
+
+def _sum3(a, b, s: float = 1.0) -> tuple:
+    """a + s·b."""
+    return (a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2])
+
+
+def leg_rotations(hip, target, swivel: float, thigh: float, shin: float, down, forward, frames):
+    """World rotations (3 × 3 nested lists, or None where undefined, as aim_rotation's `defined`)
+    of the thigh and the shin of one leg: solve_knee, then aim_rotation of each bone onto
+    (knee − hip, bend) and (ankle − knee, bend), with the same equations (swivel_reference's
+    Rodrigues turn, the clamped distance, along = (thigh² − shin² + d²) / 2d, radial =
+    √(thigh² − along²)). hip, target, down, forward: 3 floats each; frames: the two bones'
+    local frames (bone_frame), 3 × 3 nested lists."""
+    delta = (target[0] - hip[0], target[1] - hip[1], target[2] - hip[2])
+    dist = math.sqrt(_dot(delta, delta))
+    axis = _scaled(delta, 1.0 / max(dist, 1e-12))
+    dist = min(max(dist, abs(thigh - shin)), thigh + shin)
+    along = (thigh * thigh - shin * shin + dist * dist) / (2.0 * max(dist, 1e-12))
+    radial = math.sqrt(max(thigh * thigh - along * along, 0.0))
+    cross = _cross3(down, axis)
+    sin2 = _dot(cross, cross)
+    ref = forward
+    if sin2 > 1e-24:
+        towards = _cross3(cross, forward)
+        ref = _sum3(_sum3(forward, towards), _cross3(cross, towards), (1.0 - _dot(down, axis)) / sin2)
+    bend = _sum3(_scaled(ref, math.cos(swivel)), _cross3(axis, ref), math.sin(swivel))
+    to_knee = _sum3(_scaled(axis, along), bend, radial)
+    to_ankle = _sum3(_scaled(axis, dist - along), bend, -radial)
+    return [_aimed(frame, bone, bend) for frame, bone in zip(frames, (to_knee, to_ankle))]
+
+
+def _aimed(frame, bone, forward):
+    """aim_rotation of one bone: the frame (b, f ⟂ b, b × f) of bone / forward times the bone's
+    local frame transposed, or None where forward is parallel to the bone."""
+    b = _scaled(bone, 1.0 / math.sqrt(_dot(bone, bone)))
+    f = _sum3(forward, b, -_dot(forward, b))
+    norm = math.sqrt(_dot(f, f))
+    if not norm > 1e-9:
+        return None
+    f = _scaled(f, 1.0 / norm)
+    c = _cross3(b, f)
+    return [[b[i] * row[0] + f[i] * row[1] + c[i] * row[2] for row in frame] for i in range(3)]
