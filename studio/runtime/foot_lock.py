@@ -27,11 +27,13 @@ together in small fixed-size arrays.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from studio.model.character import yaw_matrix
 from studio.model.features import FeatureSpace
-from studio.model.legs import REACH_MARGIN_M, _cross, _norm, reach_shift
+from studio.model.legs import REACH_MARGIN_M, _cross3, _dot, _norm, _scaled, _sum3, reach_shift
 from studio.motion.rotations import matrix_of_rotvec, rotvec_of_matrix
 
 PLANT_AT, LIFT_BELOW, LIFT_S = 0.5, 0.25, 0.07
@@ -47,12 +49,20 @@ MAX_STRETCH_M = 0.1
 """A pinned foot further than this beyond its leg's reach lets go (the pelvis takes up less)."""
 
 
-def _least_rotation(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """(K, 3) rotation vectors of the least rotations taking directions a (K, 3) onto b (K, 3)."""
-    cross = _cross(a, b)
-    sin = _norm(cross)[:, None]
-    cos = np.add.reduce(a * b, axis=-1)[:, None]
-    return np.where(sin > 1e-12, cross / np.maximum(sin, 1e-300), 0.0) * np.arctan2(sin, cos)
+def _least_turn(a, b) -> list | None:
+    """3 × 3 nested lists: the least rotation taking direction a onto b (3 floats each), Rodrigues'
+    R = cos θ I + sin θ [k]x + (1 − cos θ) k kᵀ about k = a × b / |a × b|, θ = atan2(|a × b|, a · b);
+    None (no turn) where |a × b| ≤ 1e-12."""
+    cross = _cross3(a, b)
+    sin = math.sqrt(_dot(cross, cross))
+    if not sin > 1e-12:
+        return None
+    angle = math.atan2(sin, _dot(a, b))
+    (x, y, z), c, s = _scaled(cross, 1.0 / sin), math.cos(angle), math.sin(angle)
+    t = 1.0 - c
+    return [[c + t * x * x, t * x * y - s * z, t * x * z + s * y],
+            [t * x * y + s * z, c + t * y * y, t * y * z - s * x],
+            [t * x * z - s * y, t * y * z + s * x, c + t * z * z]]
 
 
 def _within(points: np.ndarray, centres: np.ndarray, radius: np.ndarray) -> np.ndarray:
@@ -76,6 +86,7 @@ class FootLock:
     def __init__(self, features: FeatureSpace) -> None:
         self.features = features
         self.toe = features.toe_offsets  # (2, 3) toe in the ankle's frame
+        self.toe_rows = self.toe.tolist()
         self.lever = np.maximum(_norm(self.toe), MIN_LEVER_M)
         self.levers = np.stack([np.ones(2), self.lever])  # (2, 2): what a correction's length is divided by to fade
         self.reach = features.leg_reach
@@ -96,10 +107,6 @@ class FootLock:
     def heel_pin(self) -> np.ndarray:
         """(2, 3) the heels' pins (a view of `pins`)."""
         return self.pins[0::2]
-
-    @property
-    def toe_pin(self) -> np.ndarray:
-        return self.pins[1::2]
 
     @property
     def shift(self) -> np.ndarray:
@@ -195,16 +202,19 @@ class FootLock:
 
     def _pinned(self, ankle: np.ndarray, rotation: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The feet (2, 3), (2, 3, 3) moved onto their pins: the heel onto its pin; with the toe
-        pinned too, turned about the heel onto the toe's; with the toe alone, carried onto it."""
-        on = ~np.isnan(self.pins[:, 0])
-        heel_on, toe_on = on[0::2], on[1::2]
-        both, toe_only = heel_on & toe_on, toe_on & ~heel_on
-        heel_pin, toe_pin = self.heel_pin, self.toe_pin
-        rotation, ankle = rotation.copy(), np.where(heel_on[:, None], heel_pin, ankle)
-        if both.any():
-            toe = (rotation[both] @ self.toe[both][:, :, None])[..., 0]
-            aim = _least_rotation(toe, toe_pin[both] - heel_pin[both])
-            rotation[both] = matrix_of_rotvec(aim) @ rotation[both]
-        if toe_only.any():
-            ankle[toe_only] = toe_pin[toe_only] - (rotation[toe_only] @ self.toe[toe_only][:, :, None])[..., 0]
-        return ankle, rotation
+        pinned too, turned about the heel onto the toe's (the least rotation); with the toe alone,
+        carried onto it. Per foot in plain floats: 3-vectors, where numpy's per-call cost dominates."""
+        pins, ankles, rotations = self.pins.tolist(), ankle.tolist(), rotation.tolist()
+        for k, (heel, toe, offset) in enumerate(zip(pins[0::2], pins[1::2], self.toe_rows)):
+            heel_on, toe_on = not math.isnan(heel[0]), not math.isnan(toe[0])
+            if heel_on:
+                ankles[k] = heel
+            if toe_on:
+                reached = [_dot(row, offset) for row in rotations[k]]  # the toe from the ankle
+                if heel_on:
+                    turn = _least_turn(reached, _sum3(toe, heel, -1.0))
+                    if turn is not None:
+                        rotations[k] = [[_dot(row, column) for column in zip(*rotations[k])] for row in turn]
+                else:
+                    ankles[k] = _sum3(toe, reached, -1.0)
+        return np.array(ankles), np.array(rotations)
