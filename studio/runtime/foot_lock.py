@@ -23,7 +23,7 @@ contacts unevenly) does not lift a foot for a step and set it down elsewhere; th
   a foot, does not leave the feet gliding with the blend for good.
 Pins and corrections are held in world coordinates, so a change of the character's coordinates
 at the end of an action that moves the body does not move a planted foot. Both feet are solved
-together in small fixed-size arrays.
+together in small fixed-size arrays; the pins and the correction's turn per foot in plain floats.
 """
 from __future__ import annotations
 
@@ -34,7 +34,7 @@ import numpy as np
 from studio.model.character import yaw_matrix
 from studio.model.features import FeatureSpace
 from studio.model.legs import REACH_MARGIN_M, _cross3, _dot, _norm, _scaled, _sum3, reach_shift
-from studio.motion.rotations import matrix_of_rotvec, rotvec_of_matrix
+from studio.motion.rotations import HALF_TURN_COS, matrix_of_rotvec, rotvec_of_matrix
 
 PLANT_AT, LIFT_BELOW, LIFT_S = 0.5, 0.25, 0.07
 MIN_LEVER_M = 0.05
@@ -49,20 +49,47 @@ MAX_STRETCH_M = 0.1
 """A pinned foot further than this beyond its leg's reach lets go (the pelvis takes up less)."""
 
 
-def _least_turn(a, b) -> list | None:
-    """3 × 3 nested lists: the least rotation taking direction a onto b (3 floats each), Rodrigues'
-    R = cos θ I + sin θ [k]x + (1 − cos θ) k kᵀ about k = a × b / |a × b|, θ = atan2(|a × b|, a · b);
-    None (no turn) where |a × b| ≤ 1e-12."""
-    cross = _cross3(a, b)
-    sin = math.sqrt(_dot(cross, cross))
-    if not sin > 1e-12:
-        return None
-    angle = math.atan2(sin, _dot(a, b))
-    (x, y, z), c, s = _scaled(cross, 1.0 / sin), math.cos(angle), math.sin(angle)
+def _rodrigues(axis, angle: float) -> list:
+    """3 × 3 nested lists: the rotation by `angle` about the unit `axis` (3 floats), Rodrigues'
+    R = cos θ I + sin θ [k]x + (1 − cos θ) k kᵀ."""
+    (x, y, z), c, s = axis, math.cos(angle), math.sin(angle)
     t = 1.0 - c
     return [[c + t * x * x, t * x * y - s * z, t * x * z + s * y],
             [t * x * y + s * z, c + t * y * y, t * y * z - s * x],
             [t * x * z - s * y, t * y * z + s * x, c + t * z * z]]
+
+
+def _least_turn(a, b) -> list | None:
+    """The least rotation taking direction a onto b (3 floats each): about k = a × b / |a × b| by
+    θ = atan2(|a × b|, a · b); None (no turn) where |a × b| ≤ 1e-12."""
+    cross = _cross3(a, b)
+    sin = math.sqrt(_dot(cross, cross))
+    return _rodrigues(_scaled(cross, 1.0 / sin), math.atan2(sin, _dot(a, b))) if sin > 1e-12 else None
+
+
+def _turned(rotvec, rotation) -> list:
+    """matrix_of_rotvec(rotvec) @ rotation for one foot, nested lists: Rodrigues' rotation by θ =
+    |v| about v / θ (none at θ = 0)."""
+    angle = math.sqrt(_dot(rotvec, rotvec))
+    if angle == 0.0:
+        return rotation
+    return _product(_rodrigues(_scaled(rotvec, 1.0 / angle), angle), rotation)
+
+
+def _product(a, b) -> list:
+    """a @ b of 3 × 3 nested lists."""
+    return [[_dot(row, column) for column in zip(*b)] for row in a]
+
+
+def _rotvec(m) -> list:
+    """rotvec_of_matrix of one 3 × 3 nested list: the axis times sin θ is the antisymmetric part,
+    cos θ = (tr R − 1) / 2, θ = atan2(sin θ, cos θ); near a half turn rotvec_of_matrix itself."""
+    cos = 0.5 * (m[0][0] + m[1][1] + m[2][2] - 1.0)
+    if cos < HALF_TURN_COS:
+        return rotvec_of_matrix(np.array(m)).tolist()
+    axis_sin = (0.5 * (m[2][1] - m[1][2]), 0.5 * (m[0][2] - m[2][0]), 0.5 * (m[1][0] - m[0][1]))
+    sin = math.sqrt(_dot(axis_sin, axis_sin))
+    return list(_scaled(axis_sin, math.atan2(sin, cos) / sin if sin > 0.0 else 0.0))
 
 
 def _within(points: np.ndarray, centres: np.ndarray, radius: np.ndarray) -> np.ndarray:
@@ -141,10 +168,9 @@ class FootLock:
         step = np.minimum(TRAVEL_SHARE * travel + DRIFT_M_S * dt, headroom)  # (2,) per foot
         self.correction *= _toward_zero(_norm(self.correction), step / self.levers)[..., None]
         shift, turn = self.correction
-        out_rotation = matrix_of_rotvec(turn) @ rotation
         out_ankle = ankle + shift
         self.pins[~self.planted] = np.nan
-        out_ankle, out_rotation = self._pinned(out_ankle, out_rotation)
+        out_ankle, out_rotation = self._pinned(out_ankle, rotation, turn)
         new = self.planted & np.isnan(self.pins[:, 0])  # pinned where the output has them now
         if new.any():
             toe = out_ankle + (out_rotation @ self.toe[:, :, None])[..., 0]
@@ -162,7 +188,8 @@ class FootLock:
             out_ankle = np.where(free[:, None], within, out_ankle)
             out_ankle[:, 1] += np.where(free, self._above_floor(ankle, rotation, out_ankle, out_rotation), 0.0)
         self.correction[0] = out_ankle - ankle
-        self.correction[1] = rotvec_of_matrix(out_rotation @ np.swapaxes(rotation, -1, -2))
+        self.correction[1] = [_rotvec(_product(out, list(zip(*blend))))  # out · blendᵀ
+                              for out, blend in zip(out_rotation.tolist(), rotation.tolist())]
         if np.abs(self.correction).max() < 1e-12 and not pelvis.any():
             return f  # the feet are where the blend has them: f as it is, to the last bit
         local_ankle = (out_ankle - position) @ heading
@@ -200,11 +227,13 @@ class FootLock:
         self.planted &= ~self.stepping[_FOOT]
         return out_ankle, out_rotation
 
-    def _pinned(self, ankle: np.ndarray, rotation: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The feet (2, 3), (2, 3, 3) moved onto their pins: the heel onto its pin; with the toe
-        pinned too, turned about the heel onto the toe's (the least rotation); with the toe alone,
-        carried onto it. Per foot in plain floats: 3-vectors, where numpy's per-call cost dominates."""
-        pins, ankles, rotations = self.pins.tolist(), ankle.tolist(), rotation.tolist()
+    def _pinned(self, ankle: np.ndarray, rotation: np.ndarray, turn: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The feet (2, 3), (2, 3, 3) turned by their correction (rotation vectors (2, 3)), then
+        moved onto their pins: the heel onto its pin; with the toe pinned too, turned about the heel
+        onto the toe's (the least rotation); with the toe alone, carried onto it. Per foot in plain
+        floats: 3-vectors, where numpy's per-call cost dominates."""
+        pins, ankles = self.pins.tolist(), ankle.tolist()
+        rotations = [_turned(v, r) for v, r in zip(turn.tolist(), rotation.tolist())]
         for k, (heel, toe, offset) in enumerate(zip(pins[0::2], pins[1::2], self.toe_rows)):
             heel_on, toe_on = not math.isnan(heel[0]), not math.isnan(toe[0])
             if heel_on:
@@ -212,9 +241,9 @@ class FootLock:
             if toe_on:
                 reached = [_dot(row, offset) for row in rotations[k]]  # the toe from the ankle
                 if heel_on:
-                    turn = _least_turn(reached, _sum3(toe, heel, -1.0))
-                    if turn is not None:
-                        rotations[k] = [[_dot(row, column) for column in zip(*rotations[k])] for row in turn]
+                    aim = _least_turn(reached, _sum3(toe, heel, -1.0))
+                    if aim is not None:
+                        rotations[k] = _product(aim, rotations[k])
                 else:
                     ankles[k] = _sum3(toe, reached, -1.0)
         return np.array(ankles), np.array(rotations)
