@@ -97,7 +97,7 @@ def test_one_pose_decode_equals_the_batch_on_reached_folded_and_unreachable_feet
     f[1, 12:15] = f[1, 0:3]  # on the hip: folded
     for i, side in ((2, 0), (3, 1)):  # the knee at a right angle: a bone along the bend, no aim
         thigh, shin = sorted(space.lengths[side], reverse=True)
-        f[i, 6 + 6 * side: 9 + 6 * side] = space.hip_positions(f[i:i + 1])[0, side] + [0.0, -np.sqrt(thigh**2 - shin**2), 0.0]
+        f[i, 6 + 6 * side: 9 + 6 * side] = np.array(space.hip_positions(f[i])[side]) + [0.0, -np.sqrt(thigh**2 - shin**2), 0.0]
     batch = space.decode(f, (0.3, 0.0, -1.2), 0.8)
     hip, ankle = space.legs["l"][0], space.legs["l"][2]
     reach = np.linalg.norm(batch.global_positions[:, ankle] - batch.global_positions[:, hip], axis=-1)

@@ -41,15 +41,15 @@ def test_contacts_need_a_low_and_slow_point(small_built):
 
 
 def test_reach_shift_lowers_the_pelvis_by_what_a_straight_leg_lacks():
-    hips = np.array([[[0.1, 0.9, 0.0], [-0.1, 0.9, 0.0]]])
-    reach = np.array([0.8, 0.8])
-    targets = np.array([[[0.1, 0.0, 0.0], [-0.1, 0.2, 0.0]]])  # the left ankle 10 cm beyond reach, below
+    hips = [(0.1, 0.9, 0.0), (-0.1, 0.9, 0.0)]
+    reach = [0.8, 0.8]
+    targets = [(0.1, 0.0, 0.0), (-0.1, 0.2, 0.0)]  # the left ankle 10 cm beyond reach, below
     shift = reach_shift(hips, targets, reach)  # the knee kept REACH_MARGIN_M short of straight
-    np.testing.assert_allclose(shift[0], [0.0, -0.1 - REACH_MARGIN_M, 0.0], atol=2e-5)
-    assert not reach_shift(hips, targets + [0.0, 0.2, 0.0], reach).any()  # both within reach: no shift
-    apart = np.array([[[0.4, 0.1, 0.3], [-0.3, 0.0, -0.2]]])  # both legs short, apart: both reached
-    moved = hips + reach_shift(hips, apart, reach)[:, None]
-    assert (np.linalg.norm(apart - moved, axis=-1) <= reach - REACH_MARGIN_M + 1e-6).all()
+    np.testing.assert_allclose(shift, [0.0, -0.1 - REACH_MARGIN_M, 0.0], atol=2e-5)
+    assert not any(reach_shift(hips, [(x, y + 0.2, z) for x, y, z in targets], reach))  # both within reach: no shift
+    apart = np.array([[0.4, 0.1, 0.3], [-0.3, 0.0, -0.2]])  # both legs short, apart: both reached
+    moved = np.array(hips) + reach_shift(hips, apart.tolist(), reach)
+    assert (np.linalg.norm(apart - moved, axis=-1) <= np.array(reach) - REACH_MARGIN_M + 1e-6).all()
 
 
 def test_a_planted_foot_stays_in_the_world_while_the_blend_and_the_coordinates_move(small_built):

@@ -23,7 +23,8 @@ from scipy.spatial.transform import Rotation
 
 from .character import Character, yaw_matrix
 from .contacts import floor_heights
-from .legs import _unit, aim_rotation, bone_frame, leg_rotations, reach_shift, solve_knee, swivel_angle
+from studio.motion import vec3
+from .legs import _unit, aim_rotation, bone_frame, leg_rotations, solve_knee, swivel_angle
 
 EULER = "YZX"
 SIDES = ("l", "r")
@@ -135,7 +136,9 @@ class FeatureSpace:
         self.leg_lengths = self.lengths.tolist()  # the same, and the frames per side, as floats for leg_rotations
         self.leg_frame_rows = np.swapaxes(self.leg_frames[:, 0], 0, 1).tolist()  # (side, bone, 3, 3)
         self.ref_ankles = np.stack([self.ref_ankle[s] for s in SIDES])
-        self.hip_chains = [self._path(self.pelvis, hip) + [hip] for hip in self.hips]
+        self.hip_bones = [([(offsets[j].tolist(), self.rest_local[j].tolist(), self.joints.index(j))
+                            for j in self._path(self.pelvis, hip)], offsets[hip].tolist()) for hip in self.hips]
+        self.ref_pelvis_rows, self.ref_ankle_rows = self.ref_pelvis.tolist(), [self.ref_ankle[s].tolist() for s in SIDES]
         self.leg_reach = self.lengths.sum(axis=1)  # (2,) the longest hip-ankle distance
         toes = [roles.leg(s)[3] for s in SIDES]
         self.contact_joints = character.contact_joints
@@ -341,44 +344,39 @@ class FeatureSpace:
         feet = self._feet_view(f)
         return feet[..., :3], _from_euler(feet[..., 3:]) @ self.ref_ankles
 
-    def with_feet(self, f: np.ndarray, ankles: np.ndarray, rotations: np.ndarray) -> np.ndarray:
-        """Feature vectors (N, D) with the feet (as `feet` gives them) replaced."""
-        f = np.array(f, dtype=float)
-        feet = self._feet_view(f)
-        feet[..., :3] = ankles
-        feet[..., 3:] = _to_euler(rotations @ np.swapaxes(self.ref_ankles, -1, -2))
-        return f
-
     def contact_points(self, f: np.ndarray) -> np.ndarray:
         """(N, 4, 3) heel and toe of each foot (model.contacts.CONTACT_POINTS) of feature vectors (N, D)."""
         ankles, rotations = self.feet(f)
         toes = ankles + np.einsum("nkab,kb->nka", rotations, self.toe_offsets)
         return np.stack([ankles, toes], axis=2).reshape(-1, 4, 3)
 
-    def hip_positions(self, f: np.ndarray) -> np.ndarray:
-        """(N, 2, 3) the hip joints of feature vectors (N, D): the pelvis and the bones to each hip."""
-        offsets = self.offsets
-        pelvis_rotation = _from_euler(f[:, 3:6]) @ self.ref_pelvis
-        hips = np.empty((f.shape[0], 2, 3))
-        for i, chain in enumerate(self.hip_chains):
-            position, rotation = f[:, 0:3], pelvis_rotation
-            for j in chain[:-1]:
-                position = position + rotation @ offsets[j]
-                k = self.joints.index(j)
-                rotation = rotation @ self.rest_local[j] @ _from_euler(f[:, 20 + 3 * k: 23 + 3 * k])
-            hips[:, i] = position + rotation @ offsets[chain[-1]]
-        return hips
+    # ------------------------------------------------------------------ one pose in plain floats (vec3)
+    def foot_frames(self, f: np.ndarray) -> list[tuple[tuple, list]]:
+        """`feet` of one feature vector f (D,): per foot its ankle position (3 floats) and rotation
+        (rows), in f's frame."""
+        values = f[6:18].tolist()
+        return [(tuple(values[6 * k:6 * k + 3]), vec3.product(vec3.from_yzx(*values[6 * k + 3:6 * k + 6]), ref))
+                for k, ref in enumerate(self.ref_ankle_rows)]
 
-    def reach(self, f: np.ndarray) -> np.ndarray:
-        """Feature vectors (N, D) with the pelvis moved (legs.reach_shift) so that the leg IK
-        reaches both ankle targets: a blend that puts an ankle beyond the leg's length no longer
-        leaves the leg short of it."""
-        shift = reach_shift(self.hip_positions(f), np.stack([f[:, 6:9], f[:, 12:15]], axis=1), self.leg_reach)
-        if not shift.any():
-            return f
-        f = np.array(f, dtype=float)
-        f[:, 0:3] += shift
+    def with_feet(self, f: np.ndarray, feet: list[tuple[tuple, list]]) -> np.ndarray:
+        """A copy of the feature vector f (D,) with the feet (as foot_frames gives them) replaced."""
+        f = f.copy()
+        f[6:18] = [x for (ankle, rotation), ref in zip(feet, self.ref_ankle_rows)
+                   for x in (*ankle, *vec3.to_yzx(vec3.product_transposed(rotation, ref)))]
         return f
+
+    def hip_positions(self, f: np.ndarray) -> list[tuple]:
+        """The hip joints (3 floats each) of one feature vector f (D,): the pelvis and the bones to each hip."""
+        values = f.tolist()
+        pelvis = vec3.product(vec3.from_yzx(*values[3:6]), self.ref_pelvis_rows)
+        hips = []
+        for bones, hip_offset in self.hip_bones:
+            position, rotation = tuple(values[0:3]), pelvis
+            for offset, rest, k in bones:
+                position = vec3.add(position, vec3.apply(rotation, offset))
+                rotation = vec3.product(vec3.product(rotation, rest), vec3.from_yzx(*values[20 + 3 * k:23 + 3 * k]))
+            hips.append(vec3.add(position, vec3.apply(rotation, hip_offset)))
+        return hips
 
     @staticmethod
     def _placement(position, yaw) -> np.ndarray:

@@ -16,6 +16,8 @@ import math
 
 import numpy as np
 
+from studio.motion import vec3
+
 KNEE_EPSILON_M = 1e-5
 
 
@@ -123,28 +125,25 @@ for the least move of the hip or the ankle."""
 REACH_ITERATIONS = 6
 
 
-def reach_shift(hips: np.ndarray, targets: np.ndarray, reach: np.ndarray) -> np.ndarray:
-    """(N, 3) a translation of the pelvis (and so of both hips) that brings each ankle target
-    within its leg's reach, |target − (hip + shift)| ≤ reach; zero where both already are.
+def reach_shift(hips: list, targets: list, reach: list) -> tuple:
+    """A translation of the pelvis (and so of both hips) that brings each ankle target within its
+    leg's reach, |target − (hip + shift)| ≤ reach; zero where both already are.
 
-    hips, targets: (N, 2, 3) metres; reach: (2,) thigh + shin per leg. Each leg in turn pulls the
-    pelvis straight toward its target by what it lacks (a leg hanging short lowers the pelvis, a
-    foot planted behind moves it back), a few rounds so that two legs agree where they can; where
-    no shift reaches both, the legs share the miss.
+    hips, targets: per leg 3 floats (metres, one pose: studio.motion.vec3); reach: per leg thigh +
+    shin. Each leg in turn pulls the pelvis straight toward its target by what it lacks (a leg
+    hanging short lowers the pelvis, a foot planted behind moves it back), a few rounds so that
+    two legs agree where they can; where no shift reaches both, the legs share the miss.
     """
-    shift = np.zeros((hips.shape[0], 3))
-    limit = reach - REACH_MARGIN_M
-    if not (_norm(targets - hips) > limit).any():
-        return shift  # both legs reach: what the first round finds, in one test
+    shift = (0.0, 0.0, 0.0)
     for _ in range(REACH_ITERATIONS):
         moved = False
-        for leg in range(2):
-            delta = targets[:, leg] - hips[:, leg] - shift
-            distance = _norm(delta)
-            short = distance - limit[leg]
-            if (short > 0).any():
+        for hip, target, limit in zip(hips, targets, reach):
+            delta = vec3.add(vec3.add(target, hip, -1.0), shift, -1.0)
+            distance = vec3.norm(delta)
+            short = distance - (limit - REACH_MARGIN_M)
+            if short > 0:
                 moved = True
-                shift += np.where(short > 0, short / np.maximum(distance, 1e-12), 0.0)[:, None] * delta
+                shift = vec3.add(shift, delta, short / max(distance, 1e-12))
         if not moved:
             break
     return shift
@@ -152,24 +151,7 @@ def reach_shift(hips: np.ndarray, targets: np.ndarray, reach: np.ndarray) -> np.
 
 # ---------------------------------------------------------------------- one leg in plain floats
 # A decode of one pose (each performance step) solves two legs of 3-vectors, where numpy's cost
-# per call (a few µs) is most of the time: the same equations on Python floats, tuples of 3.
-
-def _dot(a, b) -> float:
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def _cross3(a, b) -> tuple:
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
-def _scaled(a, s: float) -> tuple:
-    return (s * a[0], s * a[1], s * a[2])
-
-
-def _sum3(a, b, s: float = 1.0) -> tuple:
-    """a + s·b."""
-    return (a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2])
-
+# per call (a few µs) is most of the time: the same equations on Python floats (studio.motion.vec3).
 
 def leg_rotations(hip, target, swivel: float, thigh: float, shin: float, down, forward, frames):
     """World rotations (3 × 3 nested lists, or None where undefined, as aim_rotation's `defined`)
@@ -179,31 +161,31 @@ def leg_rotations(hip, target, swivel: float, thigh: float, shin: float, down, f
     √(thigh² − along²)). hip, target, down, forward: 3 floats each; frames: the two bones'
     local frames (bone_frame), 3 × 3 nested lists."""
     delta = (target[0] - hip[0], target[1] - hip[1], target[2] - hip[2])
-    dist = math.sqrt(_dot(delta, delta))
-    axis = _scaled(delta, 1.0 / max(dist, 1e-12))
+    dist = math.sqrt(vec3.dot(delta, delta))
+    axis = vec3.scaled(delta, 1.0 / max(dist, 1e-12))
     dist = min(max(dist, abs(thigh - shin)), thigh + shin)
     along = (thigh * thigh - shin * shin + dist * dist) / (2.0 * max(dist, 1e-12))
     radial = math.sqrt(max(thigh * thigh - along * along, 0.0))
-    cross = _cross3(down, axis)
-    sin2 = _dot(cross, cross)
+    cross = vec3.cross(down, axis)
+    sin2 = vec3.dot(cross, cross)
     ref = forward
     if sin2 > 1e-24:
-        towards = _cross3(cross, forward)
-        ref = _sum3(_sum3(forward, towards), _cross3(cross, towards), (1.0 - _dot(down, axis)) / sin2)
-    bend = _sum3(_scaled(ref, math.cos(swivel)), _cross3(axis, ref), math.sin(swivel))
-    to_knee = _sum3(_scaled(axis, along), bend, radial)
-    to_ankle = _sum3(_scaled(axis, dist - along), bend, -radial)
+        towards = vec3.cross(cross, forward)
+        ref = vec3.add(vec3.add(forward, towards), vec3.cross(cross, towards), (1.0 - vec3.dot(down, axis)) / sin2)
+    bend = vec3.add(vec3.scaled(ref, math.cos(swivel)), vec3.cross(axis, ref), math.sin(swivel))
+    to_knee = vec3.add(vec3.scaled(axis, along), bend, radial)
+    to_ankle = vec3.add(vec3.scaled(axis, dist - along), bend, -radial)
     return [_aimed(frame, bone, bend) for frame, bone in zip(frames, (to_knee, to_ankle))]
 
 
 def _aimed(frame, bone, forward):
     """aim_rotation of one bone: the frame (b, f ⟂ b, b × f) of bone / forward times the bone's
     local frame transposed, or None where forward is parallel to the bone."""
-    b = _scaled(bone, 1.0 / math.sqrt(_dot(bone, bone)))
-    f = _sum3(forward, b, -_dot(forward, b))
-    norm = math.sqrt(_dot(f, f))
+    b = vec3.scaled(bone, 1.0 / math.sqrt(vec3.dot(bone, bone)))
+    f = vec3.add(forward, b, -vec3.dot(forward, b))
+    norm = math.sqrt(vec3.dot(f, f))
     if not norm > 1e-9:
         return None
-    f = _scaled(f, 1.0 / norm)
-    c = _cross3(b, f)
+    f = vec3.scaled(f, 1.0 / norm)
+    c = vec3.cross(b, f)
     return [[b[i] * row[0] + f[i] * row[1] + c[i] * row[2] for row in frame] for i in range(3)]

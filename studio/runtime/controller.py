@@ -169,7 +169,7 @@ class Controller:
         pose = features.decode(shown, self.position, self.yaw)
         return CharacterPose(pose, shown, self.state, self.action.name if self.action else None,
                              None if selected is None else self.actions[selected].name, self.tau, self.blend,
-                             self.position.copy(), self.yaw, self.feet.planted.copy())
+                             self.position.copy(), self.yaw, self.feet.planted)
 
     def _begin(self, model: ActionModel, controls: Controls, base: np.ndarray) -> None:
         self.source = None if self.state is ActionState.IDLE else self.output
