@@ -32,6 +32,8 @@ DOWN = np.array([0.0, -1.0, 0.0])
 _GROUND = np.array([1.0, 0.0, 1.0])  # keeps x and z
 _EYE = np.eye(3)
 FORWARD = np.array([0.0, 0.0, 1.0])
+FEW_POSES = 2
+"""A decode of up to this many poses solves each leg on floats: numpy's batch costs more below it."""
 
 
 def _to_euler(matrices: np.ndarray) -> np.ndarray:
@@ -305,8 +307,8 @@ class FeatureSpace:
         pelvis = deltas[:, 0, None]  # (n, 1, 3, 3): R·DOWN and R·FORWARD are its columns
         down, forward = -pelvis[..., :, 1], pelvis[..., :, 2]
         targets = self._feet_view(f)[..., :3]
-        if n == 1:  # one pose (a performance step): each leg in plain floats, same equations
-            thigh_rot, shin_rot = self._solve_legs_one(hip[0], targets[0], f[0, 18:20], down[0, 0], forward[0, 0], rest_thigh)
+        if n <= FEW_POSES:  # a performance step's few poses: each leg in plain floats, same equations
+            thigh_rot, shin_rot = self._solve_legs_few(hip, targets, f[:, 18:20], down[:, 0], forward[:, 0], rest_thigh)
         else:
             knee, ankle, bend = solve_knee(hip, targets, f[:, 18:20], self.lengths[:, 0], self.lengths[:, 1], down, forward)
             aimed, defined = aim_rotation(self.leg_frames, np.stack([knee - hip, ankle - knee]), bend)
@@ -319,17 +321,19 @@ class FeatureSpace:
         positions[:, ankles] = knee + np.einsum("nkab,kb->nka", shin_rot, self.ankle_offsets)
         links[:, self.leg_children, :3, :3] = np.swapaxes(world[:, self.leg_parents], -1, -2) @ world[:, self.leg_children]
 
-    def _solve_legs_one(self, hip, targets, swivels, down, forward, rest_thigh):
-        """(1, 2, 3, 3) thigh and shin rotations of one pose's legs by legs.leg_rotations (hip,
-        targets (2, 3), swivels (2,), down, forward (3,)); an undefined aim keeps the thigh's rest
-        rotation (rest_thigh (1, 2, 3, 3)) and puts the shin at rest under the thigh, as the batch does."""
-        down, forward = down.tolist(), forward.tolist()
+    def _solve_legs_few(self, hip, targets, swivels, down, forward, rest_thigh):
+        """(n, 2, 3, 3) thigh and shin rotations of a few poses' legs by legs.leg_rotations (hip,
+        targets (n, 2, 3), swivels (n, 2), down, forward (n, 3)); an undefined aim keeps the thigh's
+        rest rotation (rest_thigh (n, 2, 3, 3)) and puts the shin at rest under the thigh, as the batch does."""
         thighs, shins = [], []
-        for k, (h, target, swivel) in enumerate(zip(hip.tolist(), targets.tolist(), swivels.tolist())):
-            thigh, shin = leg_rotations(h, target, swivel, *self.leg_lengths[k], down, forward, self.leg_frame_rows[k])
-            thighs.append(rest_thigh[0, k] if thigh is None else thigh)
-            shins.append(np.asarray(thighs[-1]) @ self.rest_knees[k] if shin is None else shin)
-        return np.array([thighs]), np.array([shins])
+        for i, (hips, feet, knees, d, fwd) in enumerate(zip(hip.tolist(), targets.tolist(), swivels.tolist(),
+                                                             down.tolist(), forward.tolist())):
+            thighs.append([]), shins.append([])
+            for k, (h, target, swivel) in enumerate(zip(hips, feet, knees)):
+                thigh, shin = leg_rotations(h, target, swivel, *self.leg_lengths[k], d, fwd, self.leg_frame_rows[k])
+                thighs[i].append(rest_thigh[i, k] if thigh is None else thigh)
+                shins[i].append(np.asarray(thighs[i][-1]) @ self.rest_knees[k] if shin is None else shin)
+        return np.array(thighs), np.array(shins)
 
     # ------------------------------------------------------------------ feet and reach
     @staticmethod

@@ -127,6 +127,7 @@ class Controller:
         self.output_contacts = self.source_contacts = self.snapshot_contacts = np.ones(4)
         self.speed_limit = IDLE_SPEED_LIMIT
         self.shown: np.ndarray | None = None  # (J, 3) the blend's joints last step, while blending
+        self.fixed: tuple[np.ndarray, np.ndarray] | None = None  # a blend's fixed end (D,) and its joints (J, 3)
         self.feet.reset()
 
     @property
@@ -156,7 +157,8 @@ class Controller:
         if self.executing:
             f, contacts = self._advance(controls, dt, base, base_contacts)
         elif self.state is ActionState.TRANSITION:
-            self.blend = 1.0 - self._blend_step(1.0 - self.blend, self.settings.transition_out, self.snapshot, base, dt)
+            self.blend = 1.0 - self._blend_step(1.0 - self.blend, self.settings.transition_out, self.snapshot, base, dt,
+                                                fixed=True)
             f = (1 - self.blend) * base + self.blend * self.snapshot
             contacts = (1 - self.blend) * base_contacts + self.blend * self.snapshot_contacts
             if self.blend <= 0.0:
@@ -196,7 +198,8 @@ class Controller:
         action = model.features.shift(action, self.offset)
         source, source_contacts = (base, base_contacts) if self.source is None else (self.source, self.source_contacts)
         if self.blend < 1.0:
-            self.blend = self._blend_step(self.blend, self.settings.transition_in, source, action, dt)
+            self.blend = self._blend_step(self.blend, self.settings.transition_in, source, action, dt,
+                                          fixed=self.source is not None)
         f = (1 - self.blend) * source + self.blend * action
         contacts = (1 - self.blend) * source_contacts + self.blend * action_contacts
         if self.tau >= 1.0 and model.moves_body:
@@ -224,10 +227,19 @@ class Controller:
         self.state, self.snapshot, self.snapshot_contacts, self.blend = ActionState.TRANSITION, last, contacts, 1.0
         self.shown = None
 
-    def _blend_step(self, progress: float, seconds: float, source: np.ndarray, target: np.ndarray, dt: float) -> float:
+    def _blend_step(self, progress: float, seconds: float, source: np.ndarray, target: np.ndarray, dt: float,
+                    fixed: bool) -> float:
         """A transition's weight (0: source, 1: target poses (D,)) after dt: over `seconds` at
-        the most, slower where that would move a joint faster than SPEED_LIMIT allows."""
-        positions = self.pose_model.features.decode(np.stack([source, target])).global_positions[:, self.body]
+        the most, slower where that would move a joint faster than SPEED_LIMIT allows. fixed: the
+        source is the same pose every step of the blend (the snapshot it blends out of, the pose an
+        action started from), decoded once."""
+        decode = self.pose_model.features.decode
+        if not fixed:
+            positions = decode(np.stack([source, target])).global_positions[:, self.body]
+        else:
+            if self.fixed is None or self.fixed[0] is not source:
+                self.fixed = source, decode(source).global_positions[self.body]
+            positions = np.stack([self.fixed[1], decode(target).global_positions[self.body]])
         previous = positions[0] if self.shown is None else self.shown
         limit = self.speed_limit * dt
         progress = limited_progress(progress, min(1.0, progress + dt / max(seconds, 1e-9)), previous,
