@@ -65,3 +65,15 @@ def test_time_warp_aligns_start_key_and_end():
 def test_every_example_is_at_its_key_pose_at_t_key(model):
     for e in model.examples:
         assert warp(model.t_key, model.t_key, e.key, len(e.features)) == pytest.approx(e.key)
+
+
+def test_one_time_gives_what_a_batch_of_times_gives(model):
+    """A performance step samples one time on floats (action_model._frames_at); previews sample
+    arrays of times through warp and _sample: the same poses and contacts, to rounding."""
+    times = np.concatenate([[-0.5, 0.0, model.t_key, 1.0, 1.5], np.linspace(0.0, 1.0, 41)])
+    for phi in (np.zeros(model.n_phi), np.ones(model.n_phi), np.linspace(-1.0, 1.0, model.n_phi)):
+        poses, contacts = model.at(phi, times)
+        for t, pose, contact in zip(times, poses, contacts):
+            one_pose, one_contact = model.at(phi, float(t))
+            np.testing.assert_allclose(one_pose, pose, rtol=0, atol=1e-12)
+            np.testing.assert_allclose(one_contact, contact, rtol=0, atol=1e-12)

@@ -1,6 +1,7 @@
 """The action control model: PCA over primary key poses, example blending (METHOD §6, Eq. 5–8)."""
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
@@ -55,6 +56,24 @@ def _sample(rows: np.ndarray, starts: np.ndarray, lengths: np.ndarray, index: np
     hi = np.minimum(lo + 1, last)
     a = (index - lo)[..., None]
     return (1 - a) * rows[starts + lo] + a * rows[starts + hi]
+
+
+def _frames_at(t: float, t_key: float, x: list, spans: list) -> tuple[list[int], list[float]]:
+    """One time t of `warp` and `_sample` on floats: the rows (2m) of each example's two frames
+    about its warped index and their weights x_i (1 − a), x_i a, so that Σ_i x_i f_i(t) is one
+    weighted sum of gathered rows. spans: per example (first row, length, key frame)."""
+    t = min(max(t, 0.0), 1.0)
+    rows, weights = [], []
+    for x_i, (start, length, key) in zip(x, spans):
+        if t <= t_key:
+            index = t / t_key * key if t_key > 0 else 0.0
+        else:
+            index = key + (t - t_key) / (1.0 - t_key) * (length - 1 - key) if t_key < 1 else float(key)
+        lo = min(max(math.floor(index), 0), length - 1)
+        a = index - lo
+        rows += [start + lo, start + min(lo + 1, length - 1)]
+        weights += [x_i * (1.0 - a), x_i * a]
+    return rows, weights
 
 
 @dataclass(frozen=True, eq=False)
@@ -146,7 +165,7 @@ class ActionModel:
     def blend(self, phi: np.ndarray) -> np.ndarray:
         """Eq. 6–8 (affine): φ (n',) -> example weights x (m,), x = A⁺ [w; 1]."""
         w = self.pca.weights(np.asarray(phi, dtype=float)[: self.n_phi])
-        return self.blend_matrix @ np.append(w, 1.0)
+        return self.blend_matrix[:, :-1] @ w + self.blend_matrix[:, -1]
 
     @cached_property
     def _timeline(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -156,13 +175,24 @@ class ActionModel:
         rows = np.concatenate([np.hstack([e.features, e.contacts.astype(float)]) for e in self.examples])
         return rows, np.cumsum(lengths) - lengths, lengths, np.array([e.key for e in self.examples])
 
+    @cached_property
+    def _spans(self) -> list[tuple[int, int, int]]:
+        """Per example (first row, length, key frame) of _timeline, as ints."""
+        _, starts, lengths, keys = self._timeline
+        return list(zip(starts.tolist(), lengths.tolist(), keys.tolist()))
+
     def at(self, phi: np.ndarray, t) -> tuple[np.ndarray, np.ndarray]:
         """Eq. 5 at normalised time t (a float or (...,)): the pose f(t) = Σ_i x_i f_i(t) (..., D)
         and the contacts Σ_i x_i c_i(t) (..., 4) (c_i in {0, 1}; a point is planted where this
         is at least 1/2), the examples' frames blended alike."""
         rows, starts, lengths, keys = self._timeline
-        index = warp(np.asarray(t, dtype=float)[..., None], self.t_key, keys, lengths)  # (..., m)
-        blended = self.blend(phi) @ _sample(rows, starts, lengths, index)
+        x = self.blend(phi)
+        if np.ndim(t) == 0:  # one time (a performance step): the frames picked on floats, one gather
+            picked, weights = _frames_at(float(t), self.t_key, x.tolist(), self._spans)
+            blended = np.array(weights) @ rows[picked]
+        else:
+            index = warp(np.asarray(t, dtype=float)[..., None], self.t_key, keys, lengths)  # (..., m)
+            blended = x @ _sample(rows, starts, lengths, index)
         return blended[..., :-4], blended[..., -4:]
 
     def feature_at(self, phi: np.ndarray, t) -> np.ndarray:
@@ -185,8 +215,8 @@ class ActionModel:
         examples' durations (Σ_i x_i d_i), no shorter than the shortest of them, and long enough
         that no joint moves faster than the examples' fastest (`top_speed`: a φ that extrapolates
         swings a limb further, so in no less time). Computed once per φ to DURATION_STEP."""
-        cell = np.round(np.asarray(phi, dtype=float)[: self.n_phi] / DURATION_STEP).astype(int)
-        return _duration(self, tuple(cell.tolist()))
+        cell = tuple(round(v / DURATION_STEP) for v in np.asarray(phi, dtype=float)[: self.n_phi].tolist())
+        return _duration(self, cell)
 
     def recorded_duration(self, phi: np.ndarray) -> float:
         """Σ_i x_i d_i, within the examples' shortest and longest durations."""

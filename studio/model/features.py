@@ -403,8 +403,7 @@ class FeatureSpace:
     def shift(self, f: np.ndarray, offset: np.ndarray) -> np.ndarray:
         """The same poses (..., D) moved by `offset` (3,) metres: pelvis and feet positions."""
         f = np.array(f, dtype=float)
-        for name in ("pelvis", "foot_l", "foot_r"):
-            f[..., self.layout[f"{name}_position"]] += offset
+        f[..., :18].reshape(f.shape[:-1] + (3, 6))[..., :3] += offset  # the layout's pelvis, foot_l, foot_r positions
         return f
 
     def reframe(self, f: np.ndarray, origin: np.ndarray, turn: float) -> np.ndarray:

@@ -43,7 +43,7 @@ class PoseModel:
         least-squares affine map of the weights c ≈ [w, 1]·F, within [0, 1]. Poses that all stand on
         both feet keep both planted at every θ, also where the components together lift a foot off
         the floor (the examples never do)."""
-        return np.clip(np.append(self.pca.weights(theta), 1.0) @ self.contact_fit, 0.0, 1.0)
+        return np.minimum(np.maximum(self.pca.weights(theta) @ self.contact_fit[:-1] + self.contact_fit[-1], 0.0), 1.0)
 
     def synthesize(self, theta: np.ndarray, position=(0.0, 0.0, 0.0), yaw: float = 0.0) -> Pose:
         """The pose for θ (k,), placed at `position` (metres) facing `yaw` (radians)."""
