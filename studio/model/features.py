@@ -316,9 +316,9 @@ class FeatureSpace:
             shin_rot = np.where(defined[1][..., None, None], aimed[1], thigh_rot @ self.rest_knees)
         world[:, hips], world[:, knees] = thigh_rot, shin_rot
         world[:, ankles] = deltas[:, 1:3] @ self.ref_ankles
-        knee = hip + np.einsum("nkab,kb->nka", thigh_rot, self.knee_offsets)
+        knee = hip + (thigh_rot @ self.knee_offsets[..., None])[..., 0]
         positions[:, knees] = knee
-        positions[:, ankles] = knee + np.einsum("nkab,kb->nka", shin_rot, self.ankle_offsets)
+        positions[:, ankles] = knee + (shin_rot @ self.ankle_offsets[..., None])[..., 0]
         links[:, self.leg_children, :3, :3] = np.swapaxes(world[:, self.leg_parents], -1, -2) @ world[:, self.leg_children]
 
     def _solve_legs_few(self, hip, targets, swivels, down, forward, rest_thigh):

@@ -188,4 +188,4 @@ def _aimed(frame, bone, forward):
         return None
     f = vec3.scaled(f, 1.0 / norm)
     c = vec3.cross(b, f)
-    return [[b[i] * row[0] + f[i] * row[1] + c[i] * row[2] for row in frame] for i in range(3)]
+    return vec3.product_transposed([[b[0], f[0], c[0]], [b[1], f[1], c[1]], [b[2], f[2], c[2]]], frame)
