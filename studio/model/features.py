@@ -148,8 +148,14 @@ class FeatureSpace:
                                      for s, toe in zip(SIDES, toes)])  # (2, 3) in the ankle's frame
         self.floor = floor_heights(positions[:, self.contact_joints])  # (4,) heel, toe per side
         below = [j for j in self.generic if set(self._path(-1, j)) & leg_joints]  # after the leg IK
+        # the decode's order of the joints (slots): the ground nodes, the pelvis, the joints above
+        # the legs by depth, the hips, knees and ankles, the joints below the legs by depth; each
+        # depth in its parents' order, so that it and its parents are slices of the slots
+        self.order = [*self.ancestors, self.pelvis]
         self.above_legs = self._levels([j for j in self.generic if j not in below])
+        self.order += [*self.hips, *self.knees, *self.ankles]
         self.below_legs = self._levels(below)
+        self.slot = np.argsort(self.order)  # (J,) where each joint is decoded
         n = 3 * len(self.joints)
         self.layout = {"pelvis_position": slice(0, 3), "pelvis_rotation": slice(3, 6)}
         for i, s in enumerate(SIDES):
@@ -158,25 +164,37 @@ class FeatureSpace:
             self.layout[f"knee_{s}_swivel"] = slice(18 + i, 19 + i)
         self.layout["joint_rotations"] = slice(20, 20 + n)
         self.size = 20 + n
-        # what every decode needs, built once: the angles' columns (pelvis, feet, joints), each
+        # what every decode needs, built once: the angles' columns (pelvis, feet, joints by slot), each
         # joint's transform to its parent at rest, [rest rotation | bone offset; 0 0 0 1]
-        self.angle_columns = np.r_[3:6, 9:12, 15:18, 20:self.size]
+        # joint's transform to its parent at rest, [rest rotation | bone offset; 0 0 0 1], in slots
+        by_slot = sorted(self.joints, key=lambda j: self.slot[j])
+        self.angle_columns = np.r_[3:6, 9:12, 15:18, [20 + 3 * self.joints.index(j) + i for j in by_slot for i in range(3)]]
         self.rest_links = np.zeros((skeleton.num_joints, 4, 4))
-        self.rest_links[:, :3, :3], self.rest_links[:, :3, 3], self.rest_links[:, 3, 3] = self.rest_local, offsets, 1.0
+        self.rest_links[:, :3, :3], self.rest_links[:, :3, 3], self.rest_links[:, 3, 3] = self.rest_local[self.order], offsets[self.order], 1.0
         self.offsets = offsets  # (J, 3) metres
-        self.rest_joints = self.rest_local[self.joints]
+        self.rest_joints = self.rest_local[by_slot]
         self.rest_knees, self.knee_offsets, self.ankle_offsets = self.rest_local[self.knees], offsets[self.knees], offsets[self.ankles]
-        self.leg_children = np.concatenate([self.hips, self.knees, self.ankles])
-        self.leg_parents = np.concatenate([self.hip_parents, self.hips, self.knees])
-        self.joint_index = _basic_index(self.joints)
-        self.leg_index = tuple(_basic_index(joints) for joints in (self.hip_parents, self.hips, self.knees, self.ankles))
+        self.joint_index = _basic_index(self.slot[by_slot])
+        self.leg_index = tuple(_basic_index(self.slot[joints]) for joints in (self.hip_parents, self.hips, self.knees, self.ankles))
+        self.leg_children = _basic_index(self.slot[np.concatenate([self.hips, self.knees, self.ankles])])
+        self.leg_parents = _basic_index(self.slot[np.concatenate([self.hip_parents, self.hips, self.knees])])
+        self.ancestor_slots = [(int(self.slot[j]), int(self.slot[p]) if p >= 0 else -1, offsets[j])
+                               for j, p in zip(self.ancestors, skeleton.parents[self.ancestors])]
 
-    def _levels(self, joints: list[int]) -> list[tuple[np.ndarray, np.ndarray]]:
-        """`joints` grouped by depth in the hierarchy (parents before children), with their
-        parents, so each group's forward kinematics is one batched step (indexed by `_basic_index`)."""
+    def _levels(self, joints: list[int]) -> list[tuple[slice | np.ndarray, slice | np.ndarray]]:
+        """`joints` grouped by depth in the hierarchy (parents before children), each group in its
+        parents' order, appended to the decode's order `self.order`; returned as each group's slots
+        and its parents' (`_basic_index`), so each group's forward kinematics is one batched step."""
+        parents = self.character.skeleton.parents
         depth = {j: len(self._path(-1, j)) for j in joints}
-        levels = [np.array([j for j in joints if depth[j] == d]) for d in sorted(set(depth.values()))]
-        return [(_basic_index(level), _basic_index(self.character.skeleton.parents[level])) for level in levels]
+        levels = []
+        for d in sorted(set(depth.values())):
+            slot = {j: i for i, j in enumerate(self.order)}
+            level = sorted((j for j in joints if depth[j] == d), key=lambda j: slot[parents[j]])
+            first = len(self.order)
+            levels.append((_basic_index(range(first, first + len(level))), _basic_index([slot[parents[j]] for j in level])))
+            self.order += level
+        return levels
 
     def _path(self, top: int, joint: int) -> list[int]:
         """Joints strictly between `top` and `joint` on the chain (top = -1: the whole chain)."""
@@ -249,8 +267,8 @@ class FeatureSpace:
         Each joint's transform to the world is the 4×4 [R | p; 0 0 0 1] = its parent's times its
         link [local rotation | bone offset], one matrix product per level of the hierarchy."""
         single = f.ndim == 1
-        f = np.atleast_2d(f)
-        n, parents, offsets = f.shape[0], self.character.skeleton.parents, self.offsets
+        f = f[None] if single else f
+        n = f.shape[0]
         rotations = _from_euler(f[:, self.angle_columns].reshape(n, -1, 3))
         deltas = rotations[:, :3]
         links = np.empty((n,) + self.rest_links.shape)
@@ -262,25 +280,23 @@ class FeatureSpace:
 
         if self.ancestors:  # the ground node follows the body: under the pelvis, turned with it
             heading = yaw_matrix(self.heading(deltas[:, 0]))
-            for j in self.ancestors:
-                p = parents[j]
+            for j, p, offset in self.ancestor_slots:
                 base = f[:, 0:3] * _GROUND if p < 0 else positions[:, p]
-                positions[:, j] = base + heading @ offsets[j]
+                positions[:, j] = base + heading @ offset
                 world[:, j] = heading
                 local[:, j] = heading if p < 0 else _EYE
         pelvis_rot = deltas[:, 0] @ self.ref_pelvis
-        positions[:, self.pelvis] = f[:, 0:3]
-        world[:, self.pelvis] = pelvis_rot
-        parent = parents[self.pelvis]
-        local[:, self.pelvis] = pelvis_rot if parent < 0 else world[:, parent].swapaxes(-1, -2) @ pelvis_rot
+        pelvis = len(self.ancestors)  # its slot, after theirs
+        positions[:, pelvis] = f[:, 0:3]
+        world[:, pelvis] = pelvis_rot
+        local[:, pelvis] = world[:, pelvis - 1].swapaxes(-1, -2) @ pelvis_rot if self.ancestors else pelvis_rot
 
         self._chain(self.above_legs, transforms, links)
         self._solve_legs(f, deltas, transforms, links)
         self._chain(self.below_legs, transforms, links)
         at_origin = yaw == 0 and not any(position)  # the identity placement: no product
         placed = transforms if at_origin else self._placement(position, yaw) @ transforms
-        pose = Pose(np.ascontiguousarray(placed[..., :3, 3]), np.ascontiguousarray(placed[..., :3, :3]),
-                    np.ascontiguousarray(local))
+        pose = Pose(*(a.take(self.slot, axis=1) for a in (placed[..., :3, 3], placed[..., :3, :3], local)))  # in the skeleton's order
         return pose[0] if single else pose
 
     @staticmethod
