@@ -6,6 +6,7 @@ converts into these axes; the calibration then maps device units to [-1, 1].
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -48,6 +49,12 @@ class HandState:
     def is_valid(self) -> bool:
         """True when every value of this sample is finite and within ±MAX_VALUE (NaN fails), so
         the differences, norms and filters computed from it stay finite."""
+        return self._valid
+
+    @functools.cached_property
+    def _valid(self) -> bool:
+        """is_valid, worked out once: a sample never changes (frozen, read-only arrays), and the
+        device that made it checks it before the input pipeline asks again."""
         fingers = self.finger_joints if self.finger_joints is not None else self.finger_bends
         return bool(  # max() of an array with a NaN is NaN, and NaN <= x is false
             abs(self.confidence) <= MAX_VALUE
