@@ -11,13 +11,13 @@ polyline flexion reaches 160-170° in `grab`); the thumb bends far less (0°, 15
 """
 from __future__ import annotations
 
-from collections.abc import Sequence
 import functools
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from studio.runtime.hands import MAX_VALUE, SIDES, HandState, finger_flexion
+from studio.runtime.hands import MAX_VALUE, SIDES, HandState, clamp, finger_flexion, flexions
 
 _DEFAULT_NEUTRAL_DEG = (15.0, 35.0, 35.0, 35.0, 35.0)
 _DEFAULT_BENT_DEG = (50.0, 150.0, 150.0, 150.0, 150.0)
@@ -67,19 +67,37 @@ class HandCalibration:
             raise ValueError(f"side must be 'left' or 'right', got {side!r}")
         return cls(np.array([-70.0 if side == "left" else 70.0, 180.0, 10.0]))
 
-    def normalise_position(self, palm: np.ndarray) -> np.ndarray:
-        """palm (..., 3) device units -> (..., 3) in [-1, 1], device axes."""
-        return np.clip((np.asarray(palm, dtype=float) - self.palm_neutral) / self.palm_range, -1, 1)
+    def normalise_position(self, palm: Sequence[float]) -> list[float]:
+        """One palm position (3 device units) -> 3 floats in [-1, 1], device axes."""
+        neutral, span = self._rows[:2]
+        return [clamp((p - n) / r) for p, n, r in zip(palm, neutral, span, strict=True)]
 
-    def bends_from_angles(self, angles: np.ndarray) -> np.ndarray:
-        """Flexion angles (..., 5) in degrees -> bends (..., 5) in [-1, 1]."""
-        return _bends(np.asarray(angles, dtype=float), *(rows[0] for rows in _stacked((self,))[2:]))
+    def bends_from_angles(self, angles: Sequence[float]) -> list[float]:
+        """One hand's 5 flexion angles (degrees) -> 5 bends in [-1, 1]."""
+        neutral, bending, extending = self._rows[2:]
+        offsets = [a - n for a, n in zip(angles, neutral, strict=True)]
+        return [clamp(o / (b if o >= 0 else e)) for o, b, e in zip(offsets, bending, extending)]
+
+    def inputs(self, hand: HandState) -> list[float]:
+        """A hand sample's 8 calibrated values: the palm (`normalise_position`, device axes), then
+        the finger bends (`bends`)."""
+        palm = self.normalise_position(hand.palm_position.tolist())
+        if hand.finger_joints is not None:
+            return palm + self.bends_from_angles(flexions(hand.finger_joints.reshape(5, 12).tolist()))
+        return palm + [clamp(bend) for bend in hand.finger_bends.tolist()]
 
     def bends(self, hand: HandState) -> np.ndarray:
         """The (5,) finger bends of a hand sample: from its joints, or its own bends clamped."""
-        if hand.finger_joints is not None:
-            return self.bends_from_angles(finger_flexion(hand.finger_joints))
-        return np.clip(hand.finger_bends, -1.0, 1.0)
+        return np.array(self.inputs(hand)[3:])
+
+    @functools.cached_property
+    def _rows(self) -> tuple[list[float], ...]:
+        """The fields as Python floats (a hand's few values cost less so than as arrays): palm
+        neutral and range, finger neutral, the spans of bending (bent - neutral) and of extending
+        (neutral - extended)."""
+        neutral = self.finger_neutral_deg
+        return (self.palm_neutral.tolist(), self.palm_range.tolist(), neutral.tolist(),
+                (self.finger_bent_deg - neutral).tolist(), (neutral - self.finger_extended_deg).tolist())
 
     def to_dict(self) -> dict:
         """Plain JSON-ready dict of lists."""
@@ -92,35 +110,6 @@ class HandCalibration:
         if not isinstance(data, dict):
             raise ValueError(f"calibration of the {side} hand must be an object")
         return cls(**{name: data.get(name, getattr(default, name)) for name in _FIELDS})
-
-
-@functools.lru_cache(maxsize=16)
-def _stacked(calibrations: tuple[HandCalibration, ...]) -> tuple[np.ndarray, ...]:
-    """(n, .) rows of n hands' calibrations: palm neutral and range, finger neutral, the spans of
-    bending (bent - neutral) and of extending (neutral - extended)."""
-    rows = [(c.palm_neutral, c.palm_range, c.finger_neutral_deg, c.finger_bent_deg - c.finger_neutral_deg,
-             c.finger_neutral_deg - c.finger_extended_deg) for c in calibrations]
-    return tuple(np.array(column) for column in zip(*rows))
-
-
-def _bends(angles: np.ndarray, neutral: np.ndarray, bending: np.ndarray, extending: np.ndarray) -> np.ndarray:
-    offset = angles - neutral
-    return np.clip(offset / np.where(offset >= 0, bending, extending), -1.0, 1.0)
-
-
-def normalise_positions(calibrations: Sequence[HandCalibration], palms: np.ndarray) -> np.ndarray:
-    """Palms (n, 3) of n hands, each by its calibration, as `normalise_position` does: (n, 3)."""
-    neutral, span = _stacked(tuple(calibrations))[:2]
-    return np.clip((palms - neutral) / span, -1, 1)
-
-
-def hand_bends(calibrations: Sequence[HandCalibration], hands: Sequence[HandState]) -> np.ndarray:
-    """The (n, 5) finger bends of n hand samples, each by its calibration, as `bends` does; the
-    flexion of hands with joints in one array operation."""
-    if not all(hand.finger_joints is not None for hand in hands):
-        return np.array([c.bends(hand) for c, hand in zip(calibrations, hands)])
-    angles = finger_flexion(np.array([hand.finger_joints for hand in hands]))
-    return _bends(angles, *_stacked(tuple(calibrations))[2:])
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,12 @@
-"""Filters applied to timestamped device samples as they arrive (METHOD.md §2)."""
+"""Filters applied to timestamped device samples as they arrive (METHOD.md §2).
+
+Both work on one hand's few values as Python floats: for 8 values a numpy call costs more than the
+arithmetic."""
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Sequence
+from math import copysign
 
 import numpy as np
 
@@ -13,40 +18,37 @@ class MovingAverage:
     (t - window, t]: the newest is always in, one exactly `window` old is out. So a step input
     reaches its new value exactly once every sample before the step is `window` old, and the
     output depends only on the samples fed, never on how often it is read. window_ms = 0 passes
-    samples through. The samples live in one growing (n, D) array, the window a slice of it: a
-    sample costs one copy and one sum, nothing is gathered per sample.
+    samples through. A sample of another length than the last starts the window over.
     """
 
     def __init__(self, window_ms: float) -> None:
         if not np.isfinite(window_ms) or window_ms < 0:
             raise ValueError(f"filter window must be >= 0 ms, got {window_ms!r}")
         self.window = window_ms / 1000.0
-        self._times: list[float] = []
-        self._buffer: np.ndarray | None = None  # (capacity, D); the window is rows [_start, len(_times))
-        self._start = 0
-        self.value: np.ndarray | None = None
+        self._times: deque[float] = deque()
+        self._samples: deque[list[float]] = deque()  # the window's samples, oldest first
+        self.value: list[float] | None = None
 
-    def feed(self, timestamp: float, values: np.ndarray) -> np.ndarray:
-        """Add a sample (timestamp in seconds, not earlier than the last) -> filtered values."""
-        times = self._times
+    def feed(self, timestamp: float, values: Sequence[float]) -> list[float]:
+        """Add a sample (timestamp in seconds, not earlier than the last; a flat sequence of
+        numbers) -> filtered values."""
+        times, samples = self._times, self._samples
         if times and timestamp < times[-1]:
             raise ValueError(f"sample at {timestamp} s is earlier than {times[-1]} s")
-        values = np.asarray(values, dtype=float)
-        if self._buffer is None or self._buffer.shape[1:] != values.shape:
-            self._buffer, self._start = np.empty((16, *values.shape)), 0
+        values = list(values)
+        if samples and len(samples[-1]) != len(values):
             times.clear()
-        if len(times) == len(self._buffer):  # full: drop what left the window, or grow
-            kept = len(times) - self._start
-            buffer = self._buffer if kept < len(times) // 2 else np.empty((2 * len(times), *values.shape))
-            buffer[:kept] = self._buffer[self._start:len(times)]
-            self._buffer, self._times, self._start = buffer, times[self._start:], 0
-            times = self._times
-        self._buffer[len(times)] = values
+            samples.clear()
         times.append(timestamp)
-        while times[self._start] <= timestamp - self.window and len(times) - self._start > 1:
-            self._start += 1
-        self.value = np.add.reduce(self._buffer[self._start:len(times)], axis=0) / (len(times) - self._start)
-        return self.value  # np.mean's own arithmetic (a sum along the samples, then one division)
+        samples.append(values)
+        while times[0] <= timestamp - self.window and len(times) > 1:
+            times.popleft()
+            samples.popleft()
+        count = len(samples)
+        # sum() adds in order from 0 as np.mean does, so the same bits (Python 3.12+ compensates
+        # the rounding: within an ulp)
+        self.value = [sum(column) / count for column in zip(*samples)]
+        return self.value
 
 
 class DeadZone:
@@ -57,13 +59,19 @@ class DeadZone:
         self.width = np.asarray(width, dtype=float)
         if not ((0 <= self.width) & (self.width < 1)).all():
             raise ValueError(f"dead zone must be in [0, 1), got {self.width.tolist()!r}")
-        self._scale = 1.0 - self.width
+        self._zones = [(w, 1.0 - w) for w in self.width.reshape(-1).tolist()]
 
-    def __call__(self, values: np.ndarray) -> np.ndarray:
-        """values (...) in [-1, 1] -> (...)."""
-        return np.copysign(np.maximum(np.abs(values) - self.width, 0.0) / self._scale, values)
+    def __call__(self, values: Sequence[float]) -> list[float]:
+        """values (flat, in [-1, 1]: one per width, any number for one width) -> list of floats."""
+        zones = self._zones * len(values) if len(self._zones) == 1 else self._zones
+        out = []
+        for value, (width, scale) in zip(values, zones, strict=True):
+            excess = abs(value) - width
+            out.append(copysign((0.0 if excess < 0.0 else excess) / scale, value))  # NaN stays NaN
+        return out
 
 
-def dead_zone(values: np.ndarray, width) -> np.ndarray:
-    """`DeadZone(width)(values)`: values (...) in [-1, 1] -> (...)."""
-    return DeadZone(width)(np.asarray(values, dtype=float))
+def dead_zone(values, width) -> np.ndarray:
+    """`DeadZone(width)` of an array: values (...) in [-1, 1] -> (...), width one or one per value."""
+    values = np.asarray(values, dtype=float)
+    return np.reshape(DeadZone(width)(values.ravel().tolist()), values.shape)

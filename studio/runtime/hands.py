@@ -7,7 +7,9 @@ converts into these axes; the calibration then maps device units to [-1, 1].
 from __future__ import annotations
 
 import functools
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from math import acos, degrees, nan, sqrt
 
 import numpy as np
 
@@ -94,9 +96,33 @@ def finger_flexion(joints: np.ndarray) -> np.ndarray:
     for a fist in the Leap recordings. A zero-length bone gives NaN.
     """
     joints = np.asarray(joints, dtype=float)
-    bones = joints[..., 1:, :] - joints[..., :-1, :]
-    squares = np.einsum("...i,...i->...", bones, bones)
-    dots = np.einsum("...i,...i->...", bones[..., :-1, :], bones[..., 1:, :])
-    lengths = np.sqrt(squares[..., :-1] * squares[..., 1:])
-    cosines = np.divide(dots, lengths, out=np.full_like(dots, np.nan), where=lengths > 0)
-    return np.degrees(np.arccos(np.clip(cosines, -1.0, 1.0)).sum(axis=-1))
+    return np.array(flexions(joints.reshape(-1, 12).tolist()), dtype=float).reshape(joints.shape[:-2])[()]
+
+
+def flexions(fingers: Iterable[Sequence[float]]) -> list[float]:
+    """`finger_flexion` of fingers given as Python floats, each its 12 joint coordinates (mcp x, y,
+    z, then pip, dip, tip): one hand's 5 fingers cost a few µs as floats, several times that as
+    numpy calls on arrays this small."""
+    angles = []
+    for ax, ay, az, bx, by, bz, cx, cy, cz, dx, dy, dz in fingers:
+        ux, uy, uz = bx - ax, by - ay, bz - az
+        vx, vy, vz = cx - bx, cy - by, cz - bz
+        wx, wy, wz = dx - cx, dy - cy, dz - cz
+        vv = vx * vx + vy * vy + vz * vz
+        angles.append(degrees(_angle(ux * vx + uy * vy + uz * vz, (ux * ux + uy * uy + uz * uz) * vv)
+                              + _angle(vx * wx + vy * wy + vz * wz, vv * (wx * wx + wy * wy + wz * wz))))
+    return angles
+
+
+def _angle(dot: float, squares: float) -> float:
+    """The angle (radians) between two bones, from their dot product and the product of their
+    squared lengths; NaN where a bone has no length."""
+    length = sqrt(squares)
+    if not length > 0.0:
+        return nan
+    return acos(clamp(dot / length))
+
+
+def clamp(value: float) -> float:
+    """A float clamped to [-1, 1] (NaN stays NaN, as with np.clip)."""
+    return -1.0 if value < -1.0 else 1.0 if value > 1.0 else value

@@ -24,7 +24,7 @@ DEFAULT_THETA_DOFS = (
     "right_x", "right_y", "right_z", "right_index", "right_middle", "right_ring"
 )
 DEFAULT_PHI_DOFS = ("left_index", "left_middle", "left_ring", "left_pinky", "left_thumb")
-DEVICE_TO_FORWARD = np.array([1.0, 1.0, -1.0])  # device axes -> (right, up, forward)
+DEVICE_TO_FORWARD = (1.0, 1.0, -1.0)  # device axes -> (right, up, forward)
 
 
 def check_dofs(dofs: Sequence[str | None]) -> tuple[str | None, ...]:

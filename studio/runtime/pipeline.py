@@ -10,10 +10,11 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, fields
+from math import isfinite
 
 import numpy as np
 
-from studio.runtime.calibration import Calibration, hand_bends, normalise_positions
+from studio.runtime.calibration import Calibration
 from studio.runtime.controls import Controls
 from studio.runtime.filters import DeadZone, MovingAverage
 from studio.runtime.hands import SIDES, HandFrame, HandState
@@ -76,7 +77,7 @@ class InputPipeline:
         self.theta_dofs = check_dofs(theta_dofs)
         self.phi_dofs = check_dofs(phi_dofs)
         self._filters = {side: MovingAverage(self.settings.filter_window_ms) for side in SIDES}
-        self._inputs = {side: np.zeros(len(HAND_DOFS)) for side in SIDES}
+        self._inputs = {side: [0.0] * len(HAND_DOFS) for side in SIDES}
         self._dead_zone = DeadZone([self.settings.position_dead_zone] * 3 + [self.settings.finger_dead_zone] * 5)
         self.timestamp: float | None = None
         self.tracked = {side: False for side in SIDES}  # valid in the latest sample
@@ -85,36 +86,30 @@ class InputPipeline:
 
     def feed(self, frame: HandFrame) -> None:
         """Process one device sample (frames must come in timestamp order; older ones are ignored).
-        Both hands go through the calibration together, one array operation for the two."""
+        Each hand's 8 values go through as Python floats: cheaper than numpy calls at that size."""
         if self.timestamp is not None and frame.timestamp < self.timestamp:
             self.stale_frames += 1
             return
         self.timestamp = frame.timestamp
-        usable = [side for side in SIDES if self._usable(frame.hand(side))]
-        raw = self._raw_inputs(usable, [frame.hand(side) for side in usable])
-        for side in SIDES:
-            row = usable.index(side) if side in usable else None
-            self.tracked[side] = row is not None and bool(np.isfinite(raw[row]).all())
+        for side, hand in zip(SIDES, (frame.left, frame.right)):
+            raw = self._raw_inputs(side, hand) if self._usable(hand) else None
+            self.tracked[side] = raw is not None and all(map(isfinite, raw))
             if not self.tracked[side]:
                 self.held[side] += 1
                 continue
-            smooth = self._filters[side].feed(frame.timestamp, raw[row])
-            self._inputs[side] = self._dead_zone(smooth)
+            self._inputs[side] = self._dead_zone(self._filters[side].feed(frame.timestamp, raw))
 
     def _usable(self, hand: HandState | None) -> bool:
         return hand is not None and hand.confidence >= self.settings.min_confidence and hand.is_valid()
 
-    def _raw_inputs(self, sides: list[str], hands: list[HandState]) -> np.ndarray:
-        """(len(sides), 8) calibrated inputs of the hands (HAND_DOFS order)."""
-        if not hands:
-            return np.zeros((0, len(HAND_DOFS)))
-        calibrations = [self.calibration.hand(side) for side in sides]
-        positions = normalise_positions(calibrations, np.array([hand.palm_position for hand in hands]))
-        return np.concatenate([positions * DEVICE_TO_FORWARD, hand_bends(calibrations, hands)], axis=1)
+    def _raw_inputs(self, side: str, hand: HandState) -> list[float]:
+        """The 8 calibrated inputs of a hand (HAND_DOFS order)."""
+        inputs = self.calibration.hand(side).inputs(hand)
+        return [value * axis for value, axis in zip(inputs, DEVICE_TO_FORWARD)] + inputs[3:]
 
     def hand_inputs(self, side: str) -> np.ndarray:
         """The latest (8,) filtered inputs of a hand, in studio.runtime.mapping.HAND_DOFS order."""
-        return self._inputs[side].copy()
+        return np.array(self._inputs[side])
 
     def controls(self, k: int, n_phi: int) -> Controls:
         """The latest controls, with k pose weights theta and n_phi key-pose weights phi."""
