@@ -16,17 +16,26 @@ def _vector(values, size: int | None = None) -> np.ndarray:
     array = np.asarray(values, dtype=float)
     if array.ndim != 1:
         raise ValueError(f"expected a flat list of numbers, got {values!r}")
-    if size is not None and array.shape != (size,):
+    if size is not None and len(array) != size:
         raise ValueError(f"expected {size} values, got {array.size}")
-    if not _valid(array):
-        raise ValueError(f"values must be finite and in [-1, 1], got {array.tolist()}")
+    floats = array.tolist()
+    if not _in_range(floats):
+        raise ValueError(f"values must be finite and in [-1, 1], got {floats}")
     return array
 
 
 def _valid(values) -> bool:
-    """Every value finite and in [-1, 1] (a NaN fails the comparison). Controls hold a few values:
-    a loop over Python floats costs less than numpy's reductions."""
-    return all(-1.0 <= v <= 1.0 for v in np.asarray(values, dtype=float).ravel().tolist())
+    """Every value finite and in [-1, 1]; a float needs no array."""
+    return _in_range([values] if isinstance(values, float) else np.asarray(values, dtype=float).ravel().tolist())
+
+
+def _in_range(floats: list[float]) -> bool:
+    """Every float in [-1, 1] (a NaN fails the comparison). Controls hold a few values: a plain
+    loop over Python floats costs less than numpy's reductions, and than all() over a generator."""
+    for value in floats:
+        if not -1.0 <= value <= 1.0:
+            return False
+    return True
 
 
 def _number(value) -> float:
@@ -54,15 +63,13 @@ class Controls:
     execute: bool = False
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "theta", _vector(self.theta))
-        object.__setattr__(self, "phi", _vector(self.phi))
-        object.__setattr__(self, "s", _vector(self.s, 2))
-        object.__setattr__(self, "t", _number(self.t))
+        theta, phi, s, t = _vector(self.theta), _vector(self.phi), _vector(self.s, 2), _number(self.t)
         if not isinstance(self.execute, (bool, np.bool_)):
             raise ValueError(f"execute must be true or false, got {self.execute!r}")
-        object.__setattr__(self, "execute", bool(self.execute))
-        for array in (self.theta, self.phi, self.s):
-            array.flags.writeable = False
+        for array in (theta, phi, s):
+            array.setflags(write=False)  # half the cost of array.flags.writeable = False
+        # frozen: one update of the instance's dict costs less than five object.__setattr__ calls
+        self.__dict__.update(theta=theta, phi=phi, s=s, t=t, execute=bool(self.execute))
 
     @classmethod
     def coerce(cls, controls) -> Controls:
@@ -70,7 +77,7 @@ class Controls:
         when it already is, else rebuilt with every non-finite value zeroed and the rest clipped to
         [-1, 1], so a NaN that got past the constructor cannot enter the controller's state."""
         values = [controls.theta, controls.phi, controls.t, controls.s]
-        if isinstance(controls, Controls) and all(_valid(v) for v in values):
+        if isinstance(controls, Controls) and all(map(_valid, values)):
             return controls
         theta, phi, t, s = (np.clip(np.nan_to_num(np.asarray(v, dtype=float), nan=0.0), -1.0, 1.0) for v in values)
         return cls(theta.ravel(), phi.ravel(), float(np.ravel(t)[0]), s.ravel(), bool(controls.execute))
