@@ -2,7 +2,7 @@
 for the action model the selection picks from those same samples (METHOD Table 2)."""
 from __future__ import annotations
 
-import numpy as np
+from collections.abc import Sequence
 
 from studio.model.action_model import ActionModel
 from studio.model.assignment import ACTION_DOFS, Assignment
@@ -19,24 +19,25 @@ def component_dofs(assignment: Assignment, k: int) -> list[str | None]:
     return [assignment.dof_of(j) for j in range(k)]
 
 
-def finger_order(model: ActionModel | None) -> np.ndarray:
+def finger_order(model: ActionModel | None) -> tuple[int, ...]:
     """For each φ component of `model`, where its finger is in [ACTION_DOFS values..., 0] (the
     trailing 0 where no finger drives it); no components without a model."""
     if model is None:
-        return np.zeros(0, dtype=int)
+        return ()
     dofs = component_dofs(model.assignment, model.n_phi)
-    return np.array([ACTION_DOFS.index(d) if d in ACTION_DOFS else len(ACTION_DOFS) for d in dofs], dtype=int)
+    return tuple(ACTION_DOFS.index(d) if d in ACTION_DOFS else len(ACTION_DOFS) for d in dofs)
 
 
-def hand_controls(raw: Controls, theta_signs: np.ndarray, model: ActionModel | None,
-                  order: np.ndarray | None = None) -> Controls:
+def hand_controls(raw: Controls, theta_signs: Sequence[float], model: ActionModel | None,
+                  order: Sequence[int] | None = None) -> Controls:
     """The controls for `model`, the action model selected at raw.s: θ (k,) times the pose
     assignment's signs, φ_j the finger (raw.phi, in ACTION_DOFS order) that `model`'s assignment
     gives component j (0 where none does; no φ without a model); t and s as they are. `order` is
-    `finger_order(model)`, when the caller keeps it."""
+    `finger_order(model)`, when the caller keeps it. A few values: Python floats, not numpy calls."""
     order = finger_order(model) if order is None else order
-    phi = np.append(raw.phi, 0.0)[order]
-    return Controls(raw.theta * theta_signs, phi, raw.t, raw.s, False)
+    fingers = [*raw.phi.tolist(), 0.0]
+    theta = [value * sign for value, sign in zip(raw.theta.tolist(), theta_signs, strict=True)]
+    return Controls(theta, [fingers[i] for i in order], raw.t, raw.s, False)
 
 
 class HandDriver:
@@ -49,7 +50,7 @@ class HandDriver:
         self.k = pose.k
         dofs = component_dofs(pose.assignment, self.k)
         self.pipeline = InputPipeline(calibration, settings, dofs, ACTION_DOFS)
-        self.signs = np.array([pose.assignment.sign.get(d, 1.0) if d else 1.0 for d in dofs])
+        self.signs = tuple(float(pose.assignment.sign.get(d, 1.0)) if d else 1.0 for d in dofs)
         self._orders = {id(model): finger_order(model) for model in controller.actions}
 
     def feed(self, frame: HandFrame) -> None:

@@ -13,10 +13,8 @@ from __future__ import annotations
 import functools
 from collections.abc import Sequence
 
-import numpy as np
-
 from studio.runtime.controls import Controls
-from studio.runtime.hands import FINGERS, SIDES
+from studio.runtime.hands import FINGERS, SIDES, clamp
 
 HAND_DOFS = ("x", "y", "z", *FINGERS)
 DOF_NAMES = tuple(f"{side}_{dof}" for side in SIDES for dof in HAND_DOFS)
@@ -40,30 +38,30 @@ def check_dofs(dofs: Sequence[str | None]) -> tuple[str | None, ...]:
 
 
 @functools.lru_cache(maxsize=64)
-def _indices(dofs: tuple[str | None, ...], n: int) -> np.ndarray:
+def _indices(dofs: tuple[str | None, ...], n: int) -> tuple[int, ...]:
     """Where each of n values comes from in [left inputs, right inputs, 0]: a DOF's index, or the
     trailing 0 for None and for components past the list."""
     zero = len(DOF_NAMES)
-    return np.array([DOF_NAMES.index(d) if d is not None else zero for d in dofs[:n]] + [zero] * (n - len(dofs[:n])),
-                    dtype=int)
+    return tuple([DOF_NAMES.index(d) if d is not None else zero for d in dofs[:n]] + [zero] * (n - len(dofs[:n])))
 
 
 LEFT_X, LEFT_Y, LEFT_Z = (DOF_NAMES.index(f"left_{axis}") for axis in "xyz")
 
 
 def map_controls(
-    inputs: dict[str, np.ndarray],
+    inputs: dict[str, Sequence[float]],
     theta_dofs: Sequence[str | None],
     phi_dofs: Sequence[str | None],
     k: int,
     n_phi: int,
 ) -> Controls:
-    """Table 2: inputs {"left": (8,), "right": (8,)} in [-1, 1] -> Controls with k thetas, n_phi phis."""
-    values = np.clip(np.concatenate([inputs["left"], inputs["right"], [0.0]]), -1.0, 1.0)
+    """Table 2: inputs {"left": (8,), "right": (8,)} in [-1, 1] -> Controls with k thetas, n_phi
+    phis (16 values picked as Python floats, not by numpy indexing)."""
+    values = [*map(clamp, inputs["left"]), *map(clamp, inputs["right"]), 0.0]
     return Controls(
-        theta=values[_indices(tuple(theta_dofs), k)],
-        phi=values[_indices(tuple(phi_dofs), n_phi)],
+        theta=[values[i] for i in _indices(tuple(theta_dofs), k)],
+        phi=[values[i] for i in _indices(tuple(phi_dofs), n_phi)],
         t=float(values[LEFT_Z]),
-        s=values[[LEFT_X, LEFT_Y]],
+        s=[values[LEFT_X], values[LEFT_Y]],
         execute=False,
     )
