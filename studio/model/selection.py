@@ -108,14 +108,13 @@ class SelectionSpace:
     def _normalised_distances(self, points: np.ndarray) -> np.ndarray:
         """points (..., 2) -> u (..., K) = |s - s_k| / r_k."""
         diff = points[..., None, :] - self.positions
-        return np.linalg.norm(diff, axis=-1) / self.radii
+        return np.sqrt(np.add.reduce(diff * diff, axis=-1)) / self.radii  # norm's arithmetic, without its checks
 
     def _winner(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """u (..., K) -> (winner index (...), its score d (...)), ties to the smallest u."""
-        d = BASES[self.basis](u)
-        best = d.max(axis=-1, keepdims=True)
-        winner = np.argmin(np.where(d == best, u, np.inf), axis=-1)
-        return winner, best[..., 0]
+        """u (..., K) -> (winner index (...), its score d (...)): every basis is non-increasing in
+        u, so the smallest u_k has the largest d_k (Eq. 9) and wins its ties, then the lowest index."""
+        winner = np.argmin(u, axis=-1)
+        return winner, BASES[self.basis](np.take_along_axis(u, winner[..., None], axis=-1)[..., 0])
 
     def scores(self, s: np.ndarray | Sequence[float]) -> np.ndarray:
         """Eq. 9: s (2,) -> d (K,), d_k = B(|s - s_k| / r_k)."""
@@ -125,8 +124,7 @@ class SelectionSpace:
         """Eq. 9: the index of the current model at s (2,), argmax_k d_k."""
         if not len(self):
             raise ValueError("no action model to select")
-        winner, _ = self._winner(self._normalised_distances(np.asarray(s, dtype=float)))
-        return int(winner)
+        return int(np.argmin(self._normalised_distances(np.asarray(s, dtype=float))))  # _winner's index
 
     def field(self, xs: np.ndarray, ys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Eq. 9 over a grid, for drawing: xs (W,), ys (H,) -> winner (H, W) int, score (H, W).
