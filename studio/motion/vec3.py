@@ -60,11 +60,7 @@ def product(m, n) -> list:
 
 def product_transposed(m, n) -> list:
     """m @ nᵀ."""
-    (a, b, c), (d, e, f), (g, h, i) = m
-    (p, q, r), (s, t, u), (v, w, x) = n
-    return [[a * p + b * q + c * r, a * s + b * t + c * u, a * v + b * w + c * x],
-            [d * p + e * q + f * r, d * s + e * t + f * u, d * v + e * w + f * x],
-            [g * p + h * q + i * r, g * s + h * t + i * u, g * v + h * w + i * x]]
+    return product(m, transposed(n))
 
 
 def transposed(m) -> list:
