@@ -73,9 +73,12 @@ def _stages(events: list) -> np.ndarray:
 
 def _bare_viewer_fps(app, width: int, height: int, seconds: float, positions: np.ndarray, parents) -> float:
     """The peer: a bare pyqtgraph GLViewWidget of the same size drawing one stick figure from
-    precomputed poses on the same 60 Hz timer, nothing else (the least any live viewer does)."""
+    precomputed poses on the tab's timer (a precise one, the display's frame), nothing else (the
+    least any live viewer does)."""
     import pyqtgraph.opengl as gl
-    from PySide6.QtCore import QTimer
+    from PySide6.QtCore import Qt, QTimer
+
+    from studio.ui.performance_tab import frame_interval_ms
 
     from studio.ui.viewport import to_gl
 
@@ -97,7 +100,7 @@ def _bare_viewer_fps(app, width: int, height: int, seconds: float, positions: np
         bones.setData(pos=points[edges].reshape(-1, 3))
         joints.setData(pos=points)
 
-    timer = QTimer(interval=16)
+    timer = QTimer(interval=frame_interval_ms(app.primaryScreen()), timerType=Qt.TimerType.PreciseTimer)
     timer.timeout.connect(tick)
     view.show()
     timer.start()
@@ -199,7 +202,7 @@ def main() -> int:
     tab.close()
     peer.append(_bare_viewer_fps(app, width, height, peer_seconds, poses, parents))
     summary["fps_vs_peer"] = summary["fps_p50"] / np.mean(peer)
-    print(f"peer: a bare pyqtgraph GLViewWidget ({args.size}, one stick figure, 16 ms timer) p50 {peer[0]:.1f} fps "
+    print(f"peer: a bare pyqtgraph GLViewWidget ({args.size}, one stick figure, the tab's {tab.timer.interval()} ms precise timer) p50 {peer[0]:.1f} fps "
           f"before the tab, {peer[1]:.1f} after; studio's tab reaches {summary['fps_vs_peer']:.2f}x of their mean")
     failed = False
     for key, target in TARGETS.items():

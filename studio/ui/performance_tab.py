@@ -38,6 +38,12 @@ IDLE_S = 0.5
 """With no paint for this long the rate readout says the character is still."""
 
 
+def frame_interval_ms(screen) -> int:
+    """The tick's period on `screen`: its refresh rate's frame, in whole milliseconds (RATE_HZ's
+    where the screen does not say)."""
+    return int(1000 / (screen.refreshRate() or RATE_HZ))
+
+
 class PerformanceTab(QWidget):
     """Perform the open project's built models live; record takes into the project; stream the
     character over the VMC protocol (its address kept in `settings`)."""
@@ -286,7 +292,7 @@ class PerformanceTab(QWidget):
 
     def showEvent(self, event) -> None:
         super().showEvent(event)
-        self.timer.setInterval(int(1000 / (self.screen().refreshRate() or RATE_HZ)))  # the display's rate
+        self.timer.setInterval(frame_interval_ms(self.screen()))
         self.ticks.restart()
         self.timer.start()
 
