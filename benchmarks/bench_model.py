@@ -14,7 +14,8 @@
   units), and with --peer-tree DIR the same step of another studio checkout (e.g. `git archive
   e719ff5 | tar -x -C DIR`, the step before issue 15's restructuring), timed in a subprocess on
   the same project and recording, in PEER_ROUNDS pieces taken in turn with studio's, as a ratio.
-  Both run the take once untimed first (the models' caches warm, as in a performance).
+  Both run the take once first (the models' caches warm, as in a performance that has met those
+  φ); that first pass is timed too and printed (a φ cell met first costs one duration, a few ms).
 synthesize runs --rounds times over the same θ and the fastest round is reported (the first one
 warms up caches and the CPU clock). Exits 1 when a target fails. Not part of the test suite.
 """
@@ -119,9 +120,8 @@ def main() -> int:
     synth = min(rounds, key=np.median)  # the first round also warms caches up
     peer = _fairmotion_fk(args.calls)
 
-    warm = _stepper(built)  # one untimed pass over the take, then the take timed on a new controller
-    for i in range(args.steps):
-        warm(i)
+    warm = _stepper(built)  # one pass over the take with the caches cold, then the take timed again on a new controller
+    cold = _timed([lambda i=i: warm(i) for i in range(args.steps)])[:, 0]
     step = _stepper(built)
     bounds = np.linspace(0, args.steps, (PEER_ROUNDS if args.peer_tree else 1) + 1).astype(int)
     steps, peer_steps = [], []
@@ -145,6 +145,9 @@ def main() -> int:
     else:
         print("  fairmotion not installed (pip install --no-deps fairmotion): no peer row")
     row(f"studio full step (x{args.steps})", steps, cpu)
+    print(f"  its first pass, caches cold: median {np.median(cold):.3f} ms, p99 {np.percentile(cold, 99):.3f} ms, "
+          f"max {cold.max():.2f} ms, {int((cold > 2.0).sum())} steps over 2 ms (a φ cell met first costs its "
+          "duration, ActionModel.duration)")
     if peer is not None:
         print(f"  studio full step / fairmotion FK of one pose: {np.median(steps) / np.median(peer):.2f}x")
     if peer_steps is not None:
