@@ -37,13 +37,15 @@ class PoseModel:
         """Eq. 3 then Eq. 2: (..., k) θ -> (..., D) feature vector."""
         return self.pca.synthesize(self.pca.weights(theta))
 
-    def contacts(self, theta: np.ndarray) -> np.ndarray:
-        """(4,) how planted the heels and toes are (model.contacts.CONTACT_POINTS) at θ (k,): the
-        examples' contacts c_i (on the floor: 1, else 0) blended as Eq. 2 blends their poses, the
-        least-squares affine map of the weights c ≈ [w, 1]·F, within [0, 1]. Poses that all stand on
-        both feet keep both planted at every θ, also where the components together lift a foot off
-        the floor (the examples never do)."""
-        return np.minimum(np.maximum(self.pca.weights(theta) @ self.contact_fit[:-1] + self.contact_fit[-1], 0.0), 1.0)
+    def at(self, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The feature vector (D,) at θ (k,), as `feature`, and (4,) how planted the heels and toes
+        are (model.contacts.CONTACT_POINTS): the examples' contacts c_i (on the floor: 1, else 0)
+        blended as Eq. 2 blends their poses, the least-squares affine map of the weights
+        c ≈ [w, 1]·F, within [0, 1]. Poses that all stand on both feet keep both planted at every
+        θ, also where the components together lift a foot off the floor (the examples never do)."""
+        w = self.pca.weights(theta)
+        contacts = np.minimum(np.maximum(w @ self.contact_fit[:-1] + self.contact_fit[-1], 0.0), 1.0)
+        return self.pca.synthesize(w), contacts
 
     def synthesize(self, theta: np.ndarray, position=(0.0, 0.0, 0.0), yaw: float = 0.0) -> Pose:
         """The pose for θ (k,), placed at `position` (metres) facing `yaw` (radians)."""

@@ -148,7 +148,7 @@ class Controller:
         controls, dt = Controls.coerce(controls), _seconds(dt)
         selected = self.selector.update(controls.s, self.executing) if self.actions else None
         theta = _fit(controls.theta, self.pose_model.k)
-        base, base_contacts = self.pose_model.feature(theta), self.pose_model.contacts(theta)
+        base, base_contacts = self.pose_model.at(theta)
         features = self.pose_model.features
         trigger = selected is not None and ((controls.t > 0 and self.armed) or controls.execute)
         self.armed = controls.t <= 0
@@ -200,8 +200,11 @@ class Controller:
         if self.blend < 1.0:
             self.blend = self._blend_step(self.blend, self.settings.transition_in, source, action, dt,
                                           fixed=self.source is not None)
-        f = (1 - self.blend) * source + self.blend * action
-        contacts = (1 - self.blend) * source_contacts + self.blend * action_contacts
+        if self.blend >= 1.0:  # blended in: the action's pose as it is
+            f, contacts = action, action_contacts
+        else:
+            f = (1 - self.blend) * source + self.blend * action
+            contacts = (1 - self.blend) * source_contacts + self.blend * action_contacts
         if self.tau >= 1.0 and model.moves_body:
             f = self._advance_coordinates(model, phi, f, base)
         if self.tau >= 1.0 or (self.tau <= 0.0 and target <= 0.0):
