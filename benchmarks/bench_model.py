@@ -88,7 +88,8 @@ def _step_times(built, first: int, steps: int) -> np.ndarray:
 
 
 def _peer_steps(tree: Path, project: Path, first: int, steps: int) -> np.ndarray:
-    """The same steps timed with the studio of another checkout, in a subprocess."""
+    """The same steps timed with the studio of another checkout, in a subprocess: its take from
+    the start on one controller, as studio's, of which the steps first.. first + steps are kept."""
     env = dict(os.environ, BENCH_MODEL_TREE=str(tree.resolve()))
     command = [sys.executable, __file__, "--project", str(project), "--steps", str(steps), "--first", str(first), "--steps-only"]
     out = subprocess.run(command, env=env, check=True, capture_output=True, text=True).stdout
@@ -97,7 +98,10 @@ def _peer_steps(tree: Path, project: Path, first: int, steps: int) -> np.ndarray
 
 PEER_ROUNDS = 5
 """With --peer-tree the take is timed in this many pieces, each after the peer's same piece, so
-that both see the same load on a shared machine."""
+that both see the same load on a shared machine. Each side runs its piece once untimed just before
+timing it: a CPU that waited (here, while the other side ran) steps 1.4x slower for a while after,
+on this machine's virtual CPUs (1,000 steps after a 3 s sleep: 0.41-0.48 ms median, back to back
+0.29-0.32 ms)."""
 
 
 def main() -> int:
@@ -112,7 +116,7 @@ def main() -> int:
     args = parser.parse_args()
     built = load_project(args.project).build()
     if args.steps_only:
-        print(json.dumps(_step_times(built, args.first, args.steps).tolist()))
+        print(json.dumps(_step_times(built, 0, args.first + args.steps)[args.first:].tolist()))
         return 0
     rng = np.random.default_rng(0)
     thetas = rng.uniform(-1, 1, (args.calls, built.pose.k))
@@ -128,6 +132,8 @@ def main() -> int:
     for first, end in zip(bounds[:-1], bounds[1:]):
         if args.peer_tree:
             peer_steps.append(_peer_steps(args.peer_tree, args.project, first, end - first))
+            for i in range(first, end):  # as the peer did just before its piece: the CPU busy again after the wait
+                warm(i)
         steps.append(_timed([lambda i=i: step(i) for i in range(first, end)]))
     steps, cpu = np.concatenate(steps).T
     peer_steps, peer_cpu = np.concatenate(peer_steps).T if peer_steps else (None, None)

@@ -18,7 +18,7 @@ class ScriptedPipeline:
     def __init__(self):
         self.raw = None
 
-    def controls(self, k, n_phi):
+    def mapped(self, k, n_phi):
         return self.raw
 
 

@@ -11,6 +11,7 @@ from .calibration import Calibration
 from .controller import Controller
 from .controls import Controls
 from .hands import HandFrame
+from .mapping import Mapped
 from .pipeline import InputPipeline, InputSettings
 
 
@@ -28,15 +29,16 @@ def finger_order(model: ActionModel | None) -> tuple[int, ...]:
     return tuple(ACTION_DOFS.index(d) if d in ACTION_DOFS else len(ACTION_DOFS) for d in dofs)
 
 
-def hand_controls(raw: Controls, theta_signs: Sequence[float], model: ActionModel | None,
+def hand_controls(raw: Mapped | Controls, theta_signs: Sequence[float], model: ActionModel | None,
                   order: Sequence[int] | None = None) -> Controls:
     """The controls for `model`, the action model selected at raw.s: θ (k,) times the pose
     assignment's signs, φ_j the finger (raw.phi, in ACTION_DOFS order) that `model`'s assignment
     gives component j (0 where none does; no φ without a model); t and s as they are. `order` is
-    `finger_order(model)`, when the caller keeps it. A few values: Python floats, not numpy calls."""
+    `finger_order(model)`, when the caller keeps it. A few values: Python floats, not numpy calls;
+    raw is the pipeline's values (InputPipeline.mapped), checked once, here, as Controls."""
     order = finger_order(model) if order is None else order
-    fingers = [*raw.phi.tolist(), 0.0]
-    theta = [value * sign for value, sign in zip(raw.theta.tolist(), theta_signs, strict=True)]
+    fingers = [*raw.phi, 0.0]
+    theta = [value * sign for value, sign in zip(raw.theta, theta_signs, strict=True)]
     return Controls(theta, [fingers[i] for i in order], raw.t, raw.s, False)
 
 
@@ -59,6 +61,6 @@ class HandDriver:
     def controls(self) -> Controls:
         """The latest controls, φ ordered for the model the selection picks at their s (the one
         the controller's next step uses)."""
-        raw = self.pipeline.controls(self.k, len(ACTION_DOFS))
+        raw = self.pipeline.mapped(self.k, len(ACTION_DOFS))
         model = self.controller.select(raw.s)
         return hand_controls(raw, self.signs, model, self._orders.get(id(model)) if model is not None else None)

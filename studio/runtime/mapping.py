@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Sequence
+from typing import NamedTuple
 
-from studio.runtime.controls import Controls
 from studio.runtime.hands import FINGERS, SIDES, clamp
 
 HAND_DOFS = ("x", "y", "z", *FINGERS)
@@ -48,20 +48,25 @@ def _indices(dofs: tuple[str | None, ...], n: int) -> tuple[int, ...]:
 LEFT_X, LEFT_Y, LEFT_Z = (DOF_NAMES.index(f"left_{axis}") for axis in "xyz")
 
 
-def map_controls(
+class Mapped(NamedTuple):
+    """Table 2's values before they become Controls: k thetas, n_phi phis, t, s (Python floats)."""
+
+    theta: list[float]
+    phi: list[float]
+    t: float
+    s: list[float]
+
+
+def map_inputs(
     inputs: dict[str, Sequence[float]],
     theta_dofs: Sequence[str | None],
     phi_dofs: Sequence[str | None],
     k: int,
     n_phi: int,
-) -> Controls:
-    """Table 2: inputs {"left": (8,), "right": (8,)} in [-1, 1] -> Controls with k thetas, n_phi
-    phis (16 values picked as Python floats, not by numpy indexing)."""
+) -> Mapped:
+    """Table 2: inputs {"left": (8,), "right": (8,)} in [-1, 1] -> k thetas, n_phi phis, t, s, each
+    clamped to [-1, 1] (16 values picked as Python floats, not by numpy indexing)."""
     values = [*map(clamp, inputs["left"]), *map(clamp, inputs["right"]), 0.0]
-    return Controls(
-        theta=[values[i] for i in _indices(tuple(theta_dofs), k)],
-        phi=[values[i] for i in _indices(tuple(phi_dofs), n_phi)],
-        t=float(values[LEFT_Z]),
-        s=[values[LEFT_X], values[LEFT_Y]],
-        execute=False,
-    )
+    theta = [values[i] for i in _indices(tuple(theta_dofs), k)]
+    phi = [values[i] for i in _indices(tuple(phi_dofs), n_phi)]
+    return Mapped(theta, phi, float(values[LEFT_Z]), [values[LEFT_X], values[LEFT_Y]])

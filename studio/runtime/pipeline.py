@@ -24,7 +24,8 @@ from studio.runtime.mapping import (
     DEVICE_TO_FORWARD,
     HAND_DOFS,
     check_dofs,
-    map_controls,
+    Mapped,
+    map_inputs,
 )
 
 
@@ -113,4 +114,8 @@ class InputPipeline:
 
     def controls(self, k: int, n_phi: int) -> Controls:
         """The latest controls, with k pose weights theta and n_phi key-pose weights phi."""
-        return map_controls(self._inputs, self.theta_dofs, self.phi_dofs, k, n_phi)
+        return Controls(*self.mapped(k, n_phi))
+
+    def mapped(self, k: int, n_phi: int) -> Mapped:
+        """The latest controls' values (mapping.map_inputs), not yet checked as Controls."""
+        return map_inputs(self._inputs, self.theta_dofs, self.phi_dofs, k, n_phi)
