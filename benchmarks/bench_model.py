@@ -1,6 +1,7 @@
 """Per-call cost of pose synthesis and of one full performance step, against named references.
 
-    .venv/bin/python benchmarks/bench_model.py [--project PROJECT] [--calls 3000] [--steps 20000] [--peer-tree DIR]
+    .venv/bin/python benchmarks/bench_model.py [--project PROJECT] [--calls 3000] [--steps 20000] \
+        [--peer-tree DIR [--peer-rounds 4]]
 
 - synthesize: θ -> Eq. 3 -> Eq. 2 -> feature vector -> two-bone leg IK -> FK (studio's
   PoseModel.synthesize), median and p99 per call; target median <= 0.5 ms, p99 <= 1 ms. The peer is
@@ -12,10 +13,11 @@
   length": the median of the last 1,000 steps of a --steps long take is compared with the first
   1,000. Its peers, in the same run: fairmotion's FK of one pose (the step's median in those
   units), and with --peer-tree DIR the same step of another studio checkout (e.g. `git archive
-  e719ff5 | tar -x -C DIR`, the step before issue 15's restructuring), timed in a subprocess on
-  the same project and recording, in PEER_ROUNDS pieces taken in turn with studio's, as a ratio.
-  Both run the take once first (the models' caches warm, as in a performance that has met those
-  φ); that first pass is timed too and printed (a φ cell met first costs one duration, a few ms).
+  75b6e53 | tar -x -C DIR`, the step issue 15 measured), on the same project and recording: then
+  both sides' step figures come from --peer-rounds rounds of subprocesses taken in turn, one per
+  side and round, as ratios (overall and per round). Each side runs the take once first (the
+  models' caches warm, as in a performance that has met those φ); this process's own first pass
+  is timed too and printed (a φ cell met first costs one duration, a few ms).
 synthesize runs --rounds times over the same θ and the fastest round is reported (the first one
 warms up caches and the CPU clock). Exits 1 when a target fails. Not part of the test suite.
 """
@@ -87,21 +89,26 @@ def _step_times(built, first: int, steps: int) -> np.ndarray:
     return _timed([lambda i=i: step(i) for i in range(first, first + steps)])
 
 
-def _peer_steps(tree: Path, project: Path, first: int, steps: int) -> np.ndarray:
-    """The same steps timed with the studio of another checkout, in a subprocess: its take from
-    the start on one controller, as studio's, of which the steps first.. first + steps are kept."""
+def _steps_of(tree: Path, project: Path, steps: int) -> np.ndarray:
+    """(steps, 2) ms per step, wall and CPU, of the take timed with the studio of `tree`, in a
+    subprocess of its own (_step_times, from the take's start)."""
     env = dict(os.environ, BENCH_MODEL_TREE=str(tree.resolve()))
-    command = [sys.executable, __file__, "--project", str(project), "--steps", str(steps), "--first", str(first), "--steps-only"]
+    command = [sys.executable, __file__, "--project", str(project), "--steps", str(steps), "--steps-only"]
     out = subprocess.run(command, env=env, check=True, capture_output=True, text=True).stdout
     return np.array(json.loads(out.splitlines()[-1]))
 
 
-PEER_ROUNDS = 5
-"""With --peer-tree the take is timed in this many pieces, each after the peer's same piece, so
-that both see the same load on a shared machine. Each side runs its piece once untimed just before
-timing it: a CPU that waited (here, while the other side ran) steps 1.4x slower for a while after,
-on this machine's virtual CPUs (1,000 steps after a 3 s sleep: 0.41-0.48 ms median, back to back
-0.29-0.32 ms)."""
+def _alternated(trees: tuple[Path, Path], project: Path, steps: int, rounds: int) -> list[list[np.ndarray]]:
+    """Per tree, its take timed `rounds` times, the two trees taking turns (each round's order
+    the other way round from the last): both measured alike, each in a fresh process busy from its
+    start, under the same load. In one process interleaved with the other's subprocess, a side
+    that waited steps up to 1.4x slower for a while after (this machine's virtual CPUs: 1,000
+    steps after a 3 s sleep 0.41-0.48 ms median, back to back 0.29-0.32 ms)."""
+    runs: list[list[np.ndarray]] = [[], []]
+    for r in range(rounds):
+        for k in ((0, 1) if r % 2 == 0 else (1, 0)):
+            runs[k].append(_steps_of(trees[k], project, steps))
+    return runs
 
 
 def main() -> int:
@@ -111,12 +118,12 @@ def main() -> int:
     parser.add_argument("--steps", type=int, default=20000)
     parser.add_argument("--rounds", type=int, default=3, help="synthesize rounds; the fastest is kept")
     parser.add_argument("--peer-tree", type=Path, help="another studio checkout whose step is timed too")
+    parser.add_argument("--peer-rounds", type=int, default=4, help="with --peer-tree: rounds each side is timed")
     parser.add_argument("--steps-only", action="store_true", help=argparse.SUPPRESS)  # a --peer-tree subprocess
-    parser.add_argument("--first", type=int, default=0, help=argparse.SUPPRESS)
     args = parser.parse_args()
     built = load_project(args.project).build()
     if args.steps_only:
-        print(json.dumps(_step_times(built, 0, args.first + args.steps)[args.first:].tolist()))
+        print(json.dumps(_step_times(built, 0, args.steps).tolist()))
         return 0
     rng = np.random.default_rng(0)
     thetas = rng.uniform(-1, 1, (args.calls, built.pose.k))
@@ -126,17 +133,18 @@ def main() -> int:
 
     warm = _stepper(built)  # one pass over the take with the caches cold, then the take timed again on a new controller
     cold = _timed([lambda i=i: warm(i) for i in range(args.steps)])[:, 0]
-    step = _stepper(built)
-    bounds = np.linspace(0, args.steps, (PEER_ROUNDS if args.peer_tree else 1) + 1).astype(int)
-    steps, peer_steps = [], []
-    for first, end in zip(bounds[:-1], bounds[1:]):
-        if args.peer_tree:
-            peer_steps.append(_peer_steps(args.peer_tree, args.project, first, end - first))
-            for i in range(first, end):  # as the peer did just before its piece: the CPU busy again after the wait
-                warm(i)
-        steps.append(_timed([lambda i=i: step(i) for i in range(first, end)]))
-    steps, cpu = np.concatenate(steps).T
-    peer_steps, peer_cpu = np.concatenate(peer_steps).T if peer_steps else (None, None)
+    if args.peer_tree:  # both sides alike, in alternating subprocesses
+        ours, theirs = _alternated((Path(os.environ.get("BENCH_MODEL_TREE", REPO)), args.peer_tree), args.project,
+                                   args.steps, args.peer_rounds)
+        rounds_ratio = [np.median(a[:, 0]) / np.median(b[:, 0]) for a, b in zip(ours, theirs)]
+        steps, cpu = np.concatenate(ours).T
+        peer_steps, peer_cpu = np.concatenate(theirs).T
+        takes = [a[:, 0] for a in ours]
+    else:
+        step = _stepper(built)
+        steps, cpu = _timed([lambda i=i: step(i) for i in range(args.steps)]).T
+        peer_steps = peer_cpu = None
+        takes = [steps]
 
     def row(name, ms, cpu=None):
         print(f"{name:<34} median {np.median(ms):7.3f} ms   p99 {np.percentile(ms, 99):7.3f} ms" +
@@ -160,8 +168,10 @@ def main() -> int:
         row(f"peer {args.peer_tree.name} full step", peer_steps, peer_cpu)
         print(f"  studio full step / peer's: median {np.median(steps) / np.median(peer_steps):.2f}x, "
               f"p99 {np.percentile(steps, 99) / np.percentile(peer_steps, 99):.2f}x; CPU time median "
-              f"{np.median(cpu) / np.median(peer_cpu):.2f}x, p99 {np.percentile(cpu, 99) / np.percentile(peer_cpu, 99):.2f}x")
-    first, last = np.median(steps[:1000]), np.median(steps[-1000:])
+              f"{np.median(cpu) / np.median(peer_cpu):.2f}x, p99 {np.percentile(cpu, 99) / np.percentile(peer_cpu, 99):.2f}x; "
+              f"per round {', '.join(f'{r:.2f}' for r in rounds_ratio)}, their median {np.median(rounds_ratio):.2f}x "
+              f"(x{args.steps} each side, {args.peer_rounds} rounds)")
+    first, last = (np.median([np.median(take[part]) for take in takes]) for part in (slice(0, 1000), slice(-1000, None)))
     print(f"  step budget of a 120 Hz device frame: 8.33 ms, studio uses {np.median(steps) / 8.333:.1%}")
     print(f"  flat in take length: last 1000 / first 1000 steps = {last / first:.2f}x")
     checks = [
