@@ -171,6 +171,9 @@ def main() -> int:
               f"{np.median(cpu) / np.median(peer_cpu):.2f}x, p99 {np.percentile(cpu, 99) / np.percentile(peer_cpu, 99):.2f}x; "
               f"per round {', '.join(f'{r:.2f}' for r in rounds_ratio)}, their median {np.median(rounds_ratio):.2f}x "
               f"(x{args.steps} each side, {args.peer_rounds} rounds)")
+        fastest = [min(np.median(take[:, 0]) for take in side) for side in (ours, theirs)]
+        print(f"  fastest round's median (the least interference): studio {fastest[0]:.3f} ms, peer {fastest[1]:.3f} ms, "
+              f"{fastest[0] / fastest[1]:.2f}x")
     first, last = (np.median([np.median(take[part]) for take in takes]) for part in (slice(0, 1000), slice(-1000, None)))
     print(f"  step budget of a 120 Hz device frame: 8.33 ms, studio uses {np.median(steps) / 8.333:.1%}")
     print(f"  flat in take length: last 1000 / first 1000 steps = {last / first:.2f}x")
