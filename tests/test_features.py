@@ -86,7 +86,7 @@ def test_encode_decode_gives_back_the_same_rotations_and_positions(bandai):
 
 def test_one_pose_decode_equals_the_batch_on_reached_folded_and_unreachable_feet(bandai):
     """A decode of one pose solves its legs in plain floats (legs.leg_rotations): the same poses as
-    the batched numpy IK, feet out of reach, folded under the hip and straight up among them."""
+    the batched numpy IK, feet out of reach, folded under the hip, on it and straight up among them."""
     character, space, positions, world, local = bandai
     rng = np.random.default_rng(5)
     f = space.encode(positions[::300], world[::300], local[::300])
@@ -94,11 +94,14 @@ def test_one_pose_decode_equals_the_batch_on_reached_folded_and_unreachable_feet
         f[:, space.layout[f"foot_{side}_position"]] += rng.normal(scale=0.4, size=(len(f), 3))
         f[:, space.layout[f"knee_{side}_swivel"]] += rng.normal(scale=1.0, size=(len(f), 1))
     f[0, 6:9] = f[0, 0:3] + [0.0, 1.0, 0.0]  # straight up: no swivel reference turn
-    f[1, 12:15] = f[1, 0:3]  # on the hip: folded
+    f[1, 12:15] = f[1, 0:3]  # on the pelvis: folded
+    f[4, 6:9] = space.hip_positions(f[4])[0]  # on the hip joint itself: no bone to aim, the thigh at rest
     for i, side in ((2, 0), (3, 1)):  # the knee at a right angle: a bone along the bend, no aim
         thigh, shin = sorted(space.lengths[side], reverse=True)
         f[i, 6 + 6 * side: 9 + 6 * side] = np.array(space.hip_positions(f[i])[side]) + [0.0, -np.sqrt(thigh**2 - shin**2), 0.0]
-    batch = space.decode(f, (0.3, 0.0, -1.2), 0.8)
+    with np.errstate(invalid="ignore"):  # the batch's aim of a bone of no length: NaN, not `defined`
+        batch = space.decode(f, (0.3, 0.0, -1.2), 0.8)
+    assert np.isfinite(batch.global_positions).all()
     hip, ankle = space.legs["l"][0], space.legs["l"][2]
     reach = np.linalg.norm(batch.global_positions[:, ankle] - batch.global_positions[:, hip], axis=-1)
     assert (reach > 0.999 * sum(space.bone["l"])).sum() > 5 and len(f) > 25

@@ -279,7 +279,8 @@ class FeatureSpace:
         positions, world = transforms[..., :3, 3], transforms[..., :3, :3]
 
         if self.ancestors:  # the ground node follows the body: under the pelvis, turned with it
-            heading = yaw_matrix(self.heading(deltas[:, 0]))
+            heading = self.heading(deltas[:, 0])
+            heading = yaw_matrix(float(heading[0]) if single else heading)  # one pose: one (3, 3)
             for j, p, offset in self.ancestor_slots:
                 base = f[:, 0:3] * _GROUND if p < 0 else positions[:, p]
                 positions[:, j] = base + heading @ offset
@@ -347,9 +348,10 @@ class FeatureSpace:
             thighs.append([]), shins.append([])
             for k, (h, target, swivel) in enumerate(zip(hips, feet, knees)):
                 thigh, shin = leg_rotations(h, target, swivel, *self.leg_lengths[k], d, fwd, self.leg_frame_rows[k])
-                thighs[i].append(rest_thigh[i, k] if thigh is None else thigh)
-                shins[i].append(np.asarray(thighs[i][-1]) @ self.rest_knees[k] if shin is None else shin)
-        return np.array(thighs), np.array(shins)
+                thighs[i].append(rest_thigh[i, k].tolist() if thigh is None else thigh)
+                shins[i].append((np.asarray(thighs[i][-1]) @ self.rest_knees[k]).tolist() if shin is None else shin)
+        rotations = np.array([thighs, shins])  # one conversion for both bones
+        return rotations[0], rotations[1]
 
     # ------------------------------------------------------------------ feet and reach
     @staticmethod

@@ -159,33 +159,44 @@ def leg_rotations(hip, target, swivel: float, thigh: float, shin: float, down, f
     (knee − hip, bend) and (ankle − knee, bend), with the same equations (swivel_reference's
     Rodrigues turn, the clamped distance, along = (thigh² − shin² + d²) / 2d, radial =
     √(thigh² − along²)). hip, target, down, forward: 3 floats each; frames: the two bones'
-    local frames (bone_frame), 3 × 3 nested lists."""
-    delta = (target[0] - hip[0], target[1] - hip[1], target[2] - hip[2])
-    dist = math.sqrt(vec3.dot(delta, delta))
-    axis = vec3.scaled(delta, 1.0 / max(dist, 1e-12))
+    local frames (bone_frame), 3 × 3 nested lists. Written out component by component: a call
+    per vector operation would cost a third of the time."""
+    dx, dy, dz = target[0] - hip[0], target[1] - hip[1], target[2] - hip[2]
+    dist = math.sqrt(dx * dx + dy * dy + dz * dz)
+    inverse = 1.0 / max(dist, 1e-12)
+    ax, ay, az = inverse * dx, inverse * dy, inverse * dz  # the hip-ankle axis
     dist = min(max(dist, abs(thigh - shin)), thigh + shin)
     along = (thigh * thigh - shin * shin + dist * dist) / (2.0 * max(dist, 1e-12))
     radial = math.sqrt(max(thigh * thigh - along * along, 0.0))
-    cross = vec3.cross(down, axis)
-    sin2 = vec3.dot(cross, cross)
-    ref = forward
-    if sin2 > 1e-24:
-        towards = vec3.cross(cross, forward)
-        ref = vec3.add(vec3.add(forward, towards), vec3.cross(cross, towards), (1.0 - vec3.dot(down, axis)) / sin2)
-    bend = vec3.add(vec3.scaled(ref, math.cos(swivel)), vec3.cross(axis, ref), math.sin(swivel))
-    to_knee = vec3.add(vec3.scaled(axis, along), bend, radial)
-    to_ankle = vec3.add(vec3.scaled(axis, dist - along), bend, -radial)
+    (px, py, pz), (rx, ry, rz) = down, forward
+    cx, cy, cz = py * az - pz * ay, pz * ax - px * az, px * ay - py * ax  # c = down × axis, |c| = sin θ
+    sin2 = cx * cx + cy * cy + cz * cz
+    if sin2 > 1e-24:  # the reference: forward + c × forward + c × (c × forward) (1 − cos θ) / sin² θ
+        tx, ty, tz = cy * rz - cz * ry, cz * rx - cx * rz, cx * ry - cy * rx
+        k = (1.0 - (px * ax + py * ay + pz * az)) / sin2
+        rx, ry, rz = (rx + tx) + k * (cy * tz - cz * ty), (ry + ty) + k * (cz * tx - cx * tz), (rz + tz) + k * (cx * ty - cy * tx)
+    cos, sin = math.cos(swivel), math.sin(swivel)  # bend = cos s · ref + sin s · (axis × ref)
+    bend = (cos * rx + sin * (ay * rz - az * ry), cos * ry + sin * (az * rx - ax * rz), cos * rz + sin * (ax * ry - ay * rx))
+    rest = dist - along
+    to_knee = (along * ax + radial * bend[0], along * ay + radial * bend[1], along * az + radial * bend[2])
+    to_ankle = (rest * ax + -radial * bend[0], rest * ay + -radial * bend[1], rest * az + -radial * bend[2])
     return [_aimed(frame, bone, bend) for frame, bone in zip(frames, (to_knee, to_ankle))]
 
 
 def _aimed(frame, bone, forward):
     """aim_rotation of one bone: the frame (b, f ⟂ b, b × f) of bone / forward times the bone's
-    local frame transposed, or None where forward is parallel to the bone."""
-    b = vec3.scaled(bone, 1.0 / math.sqrt(vec3.dot(bone, bone)))
-    f = vec3.add(forward, b, -vec3.dot(forward, b))
-    norm = math.sqrt(vec3.dot(f, f))
+    local frame transposed, or None where forward is parallel to the bone or the bone has no
+    length (an ankle target on the hip: the batch's NaN frame is not `defined` either)."""
+    length = math.sqrt(bone[0] * bone[0] + bone[1] * bone[1] + bone[2] * bone[2])
+    if not length > 0.0:
+        return None
+    scale = 1.0 / length
+    bx, by, bz = scale * bone[0], scale * bone[1], scale * bone[2]
+    along = -(forward[0] * bx + forward[1] * by + forward[2] * bz)
+    fx, fy, fz = forward[0] + along * bx, forward[1] + along * by, forward[2] + along * bz
+    norm = math.sqrt(fx * fx + fy * fy + fz * fz)
     if not norm > 1e-9:
         return None
-    f = vec3.scaled(f, 1.0 / norm)
-    c = vec3.cross(b, f)
-    return vec3.product_transposed([[b[0], f[0], c[0]], [b[1], f[1], c[1]], [b[2], f[2], c[2]]], frame)
+    scale = 1.0 / norm
+    fx, fy, fz = scale * fx, scale * fy, scale * fz
+    return vec3.product_transposed([[bx, fx, by * fz - bz * fy], [by, fy, bz * fx - bx * fz], [bz, fz, bx * fy - by * fx]], frame)
