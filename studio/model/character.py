@@ -1,11 +1,11 @@
 """The character a project animates, and the local frame of each example motion (METHOD §3)."""
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from studio.motion.kinematics import forward_kinematics
 from studio.motion.motion import Motion
@@ -79,8 +79,9 @@ class Character:
 
 def yaw_matrix(yaw: float | np.ndarray) -> np.ndarray:
     """Rotation about +Y by `yaw` radians: (3, 3), or (N, 3, 3) for an array (0 = facing +Z)."""
-    if np.ndim(yaw) == 0:
-        return _yaw_matrix(float(yaw)).copy()
+    if np.ndim(yaw) == 0:  # cos and sin: 1.5 us, where scipy's from_euler took 20 us a new angle
+        c, s = math.cos(yaw), math.sin(yaw)
+        return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
     yaw = np.asarray(yaw, dtype=float)
     out = np.zeros(yaw.shape + (9,))
     out[..., 0] = out[..., 8] = np.cos(yaw)
@@ -88,12 +89,6 @@ def yaw_matrix(yaw: float | np.ndarray) -> np.ndarray:
     out[..., 6] = -out[..., 2]
     out[..., 4] = 1.0
     return out.reshape(yaw.shape + (3, 3))
-
-
-@lru_cache(maxsize=64)
-def _yaw_matrix(yaw: float) -> np.ndarray:
-    """A performance decodes at one heading for many frames: build its matrix once."""
-    return Rotation.from_euler("Y", yaw).as_matrix()
 
 
 @lru_cache(maxsize=64)
