@@ -130,14 +130,14 @@ class PerformanceTab(QWidget):
         dt = self.ticks.tick()
         out = session.step(dt)
         self.vmc.send(out.pose)
-        self.frames += 1
-        if self.frames % MONITOR_EVERY == 0:  # before the figures: see _refresh_readouts
-            self._refresh_readouts()
         self.stage.show(out.global_positions, session.key_pose(), self._pelvis, dt, session.take_arrivals())
+        self.frames += 1
+        if self.frames % MONITOR_EVERY == 0:  # after the figures: the pose is on screen first
+            self._refresh_readouts()
 
     def _refresh_readouts(self) -> None:
-        """The selection point, monitors and device status. The selection view goes first: pyqtgraph
-        queues its repaint, so queued before the GL view's update it joins the same composition."""
+        """The selection point, monitors and device status (raster widgets: their repaints are queued
+        and flushed apart from the GL view's own swap)."""
         session = self.session
         self.selection.set_point(session.controls.s)
         out = session.output
