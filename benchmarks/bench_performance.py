@@ -10,8 +10,9 @@ by the tab's own FrameMeter: paint intervals (fps) and, for every device frame, 
 arrival on the device thread to the paint that showed it (GL frameSwapped). Also timed: the tab's
 tick (drain, hand pipeline, controller step, set the figures) and the GL paint, to say what limits
 the rate. The peer, a bare pyqtgraph GLViewWidget drawing one stick figure, runs just before and
-just after the tab, and the tab's fps is given as a ratio of their mean. Exits 1 when a target
-fails. Not part of the test suite.
+just after the tab, and the tab's fps is given as a ratio of their mean; so is each one's frame
+cost, from a timer tick to the buffer swap that shows it (what a frame takes, whatever the timer
+caps the rate at). Exits 1 when a target fails. Not part of the test suite.
 """
 from __future__ import annotations
 
@@ -71,10 +72,11 @@ def _stages(events: list) -> np.ndarray:
     return 1000 * np.array(rows)
 
 
-def _bare_viewer_fps(app, width: int, height: int, seconds: float, positions: np.ndarray, parents) -> float:
+def _bare_viewer(app, width: int, height: int, seconds: float, positions: np.ndarray, parents) -> tuple[float, float]:
     """The peer: a bare pyqtgraph GLViewWidget of the same size drawing one stick figure from
     precomputed poses on the tab's timer (a precise one, the display's frame), nothing else (the
-    least any live viewer does)."""
+    least any live viewer does). Returns its fps p50 and its frame cost p50 (ms from a tick to
+    the buffer swap that shows it: the paint and the window's composition)."""
     import pyqtgraph.opengl as gl
     from PySide6.QtCore import Qt, QTimer
 
@@ -91,10 +93,19 @@ def _bare_viewer_fps(app, width: int, height: int, seconds: float, positions: np
     view.addItem(bones)
     view.addItem(joints)
     swaps: list[float] = []
-    view.frameSwapped.connect(lambda: swaps.append(time.monotonic()))
+    costs: list[float] = []
+    ticked: list[float] = []
+
+    def swapped():
+        swaps.append(time.monotonic())
+        if ticked:
+            costs.append(swaps[-1] - ticked.pop())
+
+    view.frameSwapped.connect(swapped)
     frame = [0]
 
     def tick():
+        ticked[:] = [time.monotonic()]
         points = to_gl(positions[frame[0] % len(positions)])
         frame[0] += 1
         bones.setData(pos=points[edges].reshape(-1, 3))
@@ -109,7 +120,7 @@ def _bare_viewer_fps(app, width: int, height: int, seconds: float, positions: np
     timer.stop()
     view.close()
     intervals = np.diff(swaps[len(swaps) // 10:])
-    return float(1.0 / np.median(intervals))
+    return float(1.0 / np.median(intervals)), 1000 * float(np.median(costs[len(costs) // 10:]))
 
 
 def main() -> int:
@@ -144,7 +155,7 @@ def main() -> int:
     first = context.project.motions[0]  # the peer draws the project's first motion, frame by frame
     poses = bvh.load(context.project.motion_path(first.id)).global_positions() * built.character.metres_per_unit
     peer_seconds, parents = min(args.seconds, 5.0), built.character.skeleton.parents
-    peer = [_bare_viewer_fps(app, width, height, peer_seconds, poses, parents)]  # before and after the tab
+    peer = [_bare_viewer(app, width, height, peer_seconds, poses, parents)]  # before and after the tab
     tab = PerformanceTab(context)
     tab.resize(width, height)
     tab.show()
@@ -200,10 +211,14 @@ def main() -> int:
     figures = "stick figures" if args.sticks else f"bodies ({tab.stage.figure.shape.count} capsules each)"
     print(f"figures drawn: {figures}")
     tab.close()
-    peer.append(_bare_viewer_fps(app, width, height, peer_seconds, poses, parents))
-    summary["fps_vs_peer"] = summary["fps_p50"] / np.mean(peer)
-    print(f"peer: a bare pyqtgraph GLViewWidget ({args.size}, one stick figure, the tab's {tab.timer.interval()} ms precise timer) p50 {peer[0]:.1f} fps "
-          f"before the tab, {peer[1]:.1f} after; studio's tab reaches {summary['fps_vs_peer']:.2f}x of their mean")
+    peer.append(_bare_viewer(app, width, height, peer_seconds, poses, parents))
+    (peer_fps, peer_cost) = np.mean(peer, axis=0)
+    summary["fps_vs_peer"] = summary["fps_p50"] / peer_fps
+    print(f"peer: a bare pyqtgraph GLViewWidget ({args.size}, one stick figure, the tab's {tab.timer.interval()} ms precise timer) p50 {peer[0][0]:.1f} fps "
+          f"before the tab, {peer[1][0]:.1f} after; studio's tab reaches {summary['fps_vs_peer']:.2f}x of their mean")
+    cost = float(np.median(stages.sum(axis=1)))
+    print(f"frame cost, tick to buffer swap, p50: the tab {cost:.1f} ms (step, two bodies, paint, swap), the peer "
+          f"{peer[0][1]:.1f} and {peer[1][1]:.1f} ms (one stick figure, paint, composition, swap): {cost / peer_cost:.2f}x")
     failed = False
     for key, target in TARGETS.items():
         value = summary[key]
