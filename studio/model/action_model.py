@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
-from functools import cached_property, lru_cache
+from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -98,6 +98,8 @@ class ActionModel:
     top_speed: float
     continuity: np.ndarray | None = None  # (n',) |cos| with the previous build's components (continuity.py)
     carried: bool = False  # it differs from a build without that anchor
+    durations: dict[tuple[int, ...], float] = field(default_factory=dict, init=False, repr=False)
+    """`duration`'s values worked out so far, by φ cell."""
 
     @property
     def n_phi(self) -> int:
@@ -214,9 +216,20 @@ class ActionModel:
         """Seconds the blended action lasts at its recorded speed [ours]: the blend of its
         examples' durations (Σ_i x_i d_i), no shorter than the shortest of them, and long enough
         that no joint moves faster than the examples' fastest (`top_speed`: a φ that extrapolates
-        swings a limb further, so in no less time). Computed once per φ to DURATION_STEP."""
-        cell = tuple(round(v / DURATION_STEP) for v in np.asarray(phi, dtype=float)[: self.n_phi].tolist())
-        return _duration(self, cell)
+        swings a limb further, so in no less time). Worked out once per φ to DURATION_STEP (the
+        first time a few ms: runtime.warming does it ahead of a live step)."""
+        cell = self._duration_cell(phi)
+        known = self.durations.get(cell)
+        if known is None:
+            known = self.durations[cell] = _duration(self, cell)
+        return known
+
+    def knows_duration(self, phi: np.ndarray) -> bool:
+        """Whether `duration(phi)` is already worked out (and so costs nothing)."""
+        return self._duration_cell(phi) in self.durations
+
+    def _duration_cell(self, phi: np.ndarray) -> tuple[int, ...]:
+        return tuple(round(v / DURATION_STEP) for v in np.asarray(phi, dtype=float)[: self.n_phi].tolist())
 
     def recorded_duration(self, phi: np.ndarray) -> float:
         """Σ_i x_i d_i, within the examples' shortest and longest durations."""
@@ -240,7 +253,6 @@ DURATION_STEP = 0.05
 PHI_REACH_SAMPLES = 33
 
 
-@lru_cache(maxsize=4096)
 def _duration(model: ActionModel, cell: tuple[int, ...]) -> float:
     """ActionModel.duration at φ = cell · DURATION_STEP: its recorded duration, stretched so that
     the fastest joint (sampled at three times the examples' densest frame rate) moves at most top_speed."""

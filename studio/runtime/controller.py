@@ -173,6 +173,12 @@ class Controller:
                              None if selected is None else self.actions[selected].name, self.tau, self.blend,
                              self.position.copy(), self.yaw, self.feet.planted)
 
+    def next_duration(self) -> tuple[ActionModel, np.ndarray] | None:
+        """The action model and φ whose `duration` the next step asks for while an action plays
+        (its φ moves toward the fingers' step by step); None when none plays. Warming the φ the
+        fingers ask for while idle too worked out 2.4 times as many durations, mostly never used."""
+        return (self.action, self.phi) if self.executing else None
+
     def _begin(self, model: ActionModel, controls: Controls, base: np.ndarray) -> None:
         self.source = None if self.state is ActionState.IDLE else self.output
         self.source_contacts = self.output_contacts

@@ -2,7 +2,8 @@
 
 The GUI calls `PerformanceSession.step(dt)` at display rate: it drains the device (which reads on
 its own thread), feeds the hand driver, takes the controls (device, sliders or a take being
-replayed), steps the controller with the real elapsed dt and records the step when recording.
+replayed), steps the controller with the real elapsed dt and records the step when recording; the
+action duration the next step will need is worked out meanwhile on a thread (`warming`).
 Every input carries its arrival time (a device frame's `arrival`, a slider move's clock) to the
 paint that shows it, so `timing.FrameMeter` measures input-to-display latency, not just tick time.
 """
@@ -23,6 +24,7 @@ from .hand_driver import HandDriver
 from .playback import ControlsPlayback
 from .recorder import TakeRecorder
 from .timing import Clock
+from .warming import WARMER
 
 
 class PerformanceSession:
@@ -65,6 +67,9 @@ class PerformanceSession:
         self.arrivals.extend(self.manual.take_arrivals())
         controls = self._controls(dt)
         self.controls, self.output = controls, self.controller.step(controls, dt)
+        upcoming = self.controller.next_duration()
+        if upcoming is not None:
+            WARMER.warm(*upcoming)  # on its own thread, before the next step needs it
         if self.recorder is not None:
             self.recorder.record(dt, controls, self.output, frames)
         return self.output
