@@ -17,7 +17,8 @@
   both sides' step figures come from --peer-rounds rounds of subprocesses taken in turn, one per
   side and round, as ratios (overall and per round). Each side runs the take once first (the
   models' caches warm, as in a performance that has met those φ); this process's own first pass
-  is timed too and printed (a φ cell met first costs one duration, a few ms).
+  is timed too and printed (a φ cell met first costs one duration, a few ms, which a live session
+works out ahead on a thread: runtime.warming).
 synthesize runs --rounds times over the same θ and the fastest round is reported (the first one
 warms up caches and the CPU clock). Exits 1 when a target fails. Not part of the test suite.
 """
@@ -161,7 +162,7 @@ def main() -> int:
     row(f"studio full step (x{args.steps})", steps, cpu)
     print(f"  its first pass, caches cold: median {np.median(cold):.3f} ms, p99 {np.percentile(cold, 99):.3f} ms, "
           f"max {cold.max():.2f} ms, {int((cold > 2.0).sum())} steps over 2 ms (a φ cell met first costs its "
-          "duration, ActionModel.duration)")
+          "duration, ActionModel.duration, here in the step; a live session works it out ahead, runtime.warming)")
     if peer is not None:
         print(f"  studio full step / fairmotion FK of one pose: {np.median(steps) / np.median(peer):.2f}x")
     if peer_steps is not None:

@@ -217,7 +217,7 @@ def main() -> int:
     print(f"peer: a bare pyqtgraph GLViewWidget ({args.size}, one stick figure, the tab's {tab.timer.interval()} ms precise timer) p50 {peer[0][0]:.1f} fps "
           f"before the tab, {peer[1][0]:.1f} after; studio's tab reaches {summary['fps_vs_peer']:.2f}x of their mean")
     cost = float(np.median(stages.sum(axis=1)))
-    print(f"frame cost, tick to buffer swap, p50: the tab {cost:.1f} ms (step, two bodies, paint, swap), the peer "
+    print(f"frame cost, tick to buffer swap, p50: the tab {cost:.1f} ms (step, two figures, paint, swap), the peer "
           f"{peer[0][1]:.1f} and {peer[1][1]:.1f} ms (one stick figure, paint, composition, swap): {cost / peer_cost:.2f}x")
     failed = False
     for key, target in TARGETS.items():
